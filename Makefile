@@ -1,0 +1,48 @@
+# Two commands set everything up on a fresh Debian 12 machine:
+#   make demo   builds and labels the embedded synthetic sample
+#   make test   builds and runs every test (C++, Python, headless Blender)
+BUILD ?= build
+PYTHON ?= /usr/bin/python3
+JOBS ?= 2
+# Everything the build, the tests and the benchmarks use, from Debian's packages.
+APT_PACKAGES := cmake g++ make libeigen3-dev pybind11-dev libopenexr-dev libgtest-dev \
+                python3-dev python3-numpy python3-pytest blender clang libclang-rt-14-dev
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+export PYTHONPATH := $(CURDIR)/$(BUILD)/python
+
+.PHONY: all deps build test test-cpp test-python test-blender demo bench clean
+
+all: build
+
+deps:
+	@missing=$$(for p in $(APT_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q '^install ok installed' || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "Installing missing packages:" $$missing; \
+	  $(SUDO) apt-get update -q && \
+	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -q --no-install-recommends $$missing; \
+	fi
+
+build: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=$(PYTHON)
+	cmake --build $(BUILD) -j $(JOBS)
+
+test: build test-cpp test-python test-blender
+
+test-cpp:
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+test-python:
+	$(PYTHON) -m pytest -q tests/python
+
+test-blender:
+	$(PYTHON) -m pytest -q tests/blender
+
+demo: build
+	$(PYTHON) -m mocaplabel demo
+
+bench: build
+	$(PYTHON) bench/speed.py
+
+clean:
+	rm -rf $(BUILD) dist

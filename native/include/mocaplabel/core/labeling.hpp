@@ -1,0 +1,32 @@
+// What every labeling method returns for a take, in flat row-major buffers so
+// the bindings can hand them to NumPy without copying.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "mocaplabel/core/point_frames.hpp"
+
+namespace mocaplabel {
+
+struct Labeling {
+  Index frames = 0;
+  Index points = 0;   // slots per frame, as in the input
+  Index markers = 0;  // markers of the skeleton model
+  std::vector<std::int32_t> labels;      // (frames, points): marker index, -1 = unlabeled or no point
+  std::vector<float> confidence;         // (frames, points): in [0, 1], 0 where unlabeled
+  std::vector<float> positions;          // (frames, markers, 3): fitted marker positions (SOM neurons)
+  std::vector<std::int32_t> iterations;  // (frames): adaptation iterations used (0 where not iterative)
+
+  Labeling() = default;
+  Labeling(Index frames_, Index points_, Index markers_)
+      : frames(frames_),
+        points(points_),
+        markers(markers_),
+        labels(static_cast<size_t>(frames_ * points_), -1),
+        confidence(static_cast<size_t>(frames_ * points_), 0.0f),
+        positions(static_cast<size_t>(frames_ * markers_ * 3), 0.0f),
+        iterations(static_cast<size_t>(frames_), 0) {}
+};
+
+}  // namespace mocaplabel

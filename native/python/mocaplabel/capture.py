@@ -1,0 +1,64 @@
+"""A capture as the bpy-free layer passes it around: trajectories in columns."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass
+class Capture:
+    """Marker trajectories of one take.
+
+    points: (frames, columns, 3) float32 in metres, NaN where a column has no
+        sample. A column is one trajectory: a labeled marker, or for raw data a
+        fragment with any name.
+    labels: one name per column.
+    rate: samples per second.
+    first_frame: number of the first frame in the source file.
+    residuals: optional (frames, columns) float32; negative = missing, as in C3D.
+    up_axis: "Y" or "Z", as the file gives it.
+    """
+
+    points: np.ndarray
+    labels: list[str]
+    rate: float
+    first_frame: int = 1
+    residuals: np.ndarray | None = None
+    up_axis: str = "Z"
+    meta: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        self.points = np.ascontiguousarray(self.points, dtype=np.float32)
+        if self.points.ndim != 3 or self.points.shape[2] != 3:
+            raise ValueError("points must have shape (frames, columns, 3)")
+        if len(self.labels) != self.points.shape[1]:
+            raise ValueError(f"{len(self.labels)} labels for {self.points.shape[1]} columns")
+        if not self.rate > 0:
+            raise ValueError("rate must be positive")
+        if self.up_axis not in ("Y", "Z"):
+            raise ValueError("up_axis must be 'Y' or 'Z'")
+
+    @property
+    def frames(self) -> int:
+        return self.points.shape[0]
+
+    @property
+    def columns(self) -> int:
+        return self.points.shape[1]
+
+    def present(self) -> np.ndarray:
+        """(frames, columns) bool: where a sample exists."""
+        return np.isfinite(self.points).all(axis=2)
+
+    def missing_share(self) -> float:
+        """Share of (frame, column) samples that are missing."""
+        return 1.0 - float(self.present().mean()) if self.points.size else 0.0
+
+    def column(self, label: str) -> int:
+        """Index of the first column with that label; KeyError when none."""
+        try:
+            return self.labels.index(label)
+        except ValueError:
+            raise KeyError(label) from None
