@@ -33,9 +33,12 @@ void define_labeling(py::module_& m) {
       .def_property_readonly(
           "positions", [](py::object self) {
             auto& l = self.cast<const Labeling&>();
-            return view(l.positions, {l.frames, l.markers, 3}, self);
+            // A method may skip storing positions to save memory: then (0, markers, 3).
+            py::ssize_t rows = l.positions.empty() ? 0 : l.frames;
+            return view(l.positions, {rows, l.markers, 3}, self);
           },
-          "(frames, markers, 3) float32: fitted marker positions in metres (the SOM's neurons).")
+          "(frames, markers, 3) float32: fitted marker positions in metres (the SOM's neurons); "
+          "(0, markers, 3) when the method was asked not to keep them.")
       .def_property_readonly(
           "iterations", [](py::object self) {
             auto& l = self.cast<const Labeling&>();
