@@ -36,7 +36,7 @@ test-python:
 	$(PYTHON) -m pytest -q tests/python
 
 test-blender:
-	$(PYTHON) -m pytest -q tests/blender
+	$(PYTHON) tests/blender/run_blender_tests.py $(BUILD)
 
 demo: build
 	$(PYTHON) -m mocaplabel demo
