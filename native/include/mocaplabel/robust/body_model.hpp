@@ -1,0 +1,63 @@
+// What the robust labeler knows about the body, derived once from the
+// template (SkeletonModel): for each segment the markers that move with it
+// ("fit set": its own markers plus the marker of the parent segment nearest
+// to its anchor, so two-marker limb segments still fit a rigid pose), the
+// segments in parent-first order, a reference shape per fit set, and the
+// template's size. Reference shapes can later be replaced by the subject's
+// own measured geometry.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mocaplabel/skeleton/skeleton_model.hpp"
+
+namespace mocaplabel::robust {
+
+struct FitSet {
+  int segment = -1;
+  std::vector<int> markers;  // the segment's own markers, then the borrowed one (if any)
+  int own = 0;               // how many of `markers` belong to the segment
+  Eigen::MatrixX3d shape;    // reference positions of `markers` (template metres, any frame)
+  Eigen::MatrixXd lengths;   // pairwise reference distances of `markers`
+};
+
+class BodyModel {
+ public:
+  explicit BodyModel(const SkeletonModel& model);
+
+  int marker_count() const { return static_cast<int>(rest_.rows()); }
+  const Eigen::MatrixX3d& rest() const { return rest_; }
+  const std::vector<FitSet>& fit_sets() const { return fit_sets_; }  // parent-first order
+  // Index into fit_sets() of each marker's own segment (-1 when it has none).
+  const std::vector<int>& fit_set_of_marker() const { return fit_set_of_marker_; }
+  // Unit vector of the template's longest principal axis: its vertical for
+  // any standing or moving body. The sign is arbitrary (initialisation tries both).
+  const Eigen::Vector3d& long_axis() const { return long_axis_; }
+  // Extent of the template along long_axis(): the subject's height, which
+  // scales every gate and tolerance.
+  double height() const { return height_; }
+  // Median distance from a marker to its nearest other marker: how far apart
+  // labels are, which bounds how loose a gate may be.
+  double marker_spacing() const { return spacing_; }
+
+  // Replaces the reference shape of fit set i (rows as in FitSet::markers);
+  // its pairwise lengths follow from the shape.
+  void set_shape(size_t i, const Eigen::MatrixX3d& shape);
+  // Replaces shape and lengths of fit set i (lengths measured separately,
+  // e.g. medians over many frames, while the shape is one good frame).
+  void set_geometry(size_t i, const Eigen::MatrixX3d& shape, const Eigen::MatrixXd& lengths);
+  // Scales every reference shape (and length) by s: a template of another size.
+  void scale_shapes(double s);
+
+ private:
+  Eigen::MatrixX3d rest_;
+  std::vector<FitSet> fit_sets_;
+  std::vector<int> fit_set_of_marker_;
+  Eigen::Vector3d long_axis_ = Eigen::Vector3d::UnitZ();
+  double height_ = 1.0;
+  double spacing_ = 0.05;
+};
+
+}  // namespace mocaplabel::robust

@@ -1,0 +1,35 @@
+// Finding the body in one frame without any history: the template is turned
+// upright (known up axis), scaled to the points' vertical extent, searched
+// over yaw on the full circle by optimal-assignment cost, then refined
+// segment by segment (articulated ICP), so no T-pose, facing direction or
+// place in the volume is assumed.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mocaplabel/robust/body_model.hpp"
+
+namespace mocaplabel::robust {
+
+struct InitResult {
+  std::vector<int> point_of_marker;  // per marker: row of the frame's points, or -1
+  Eigen::MatrixX3d fitted;           // per marker: fitted position (metres)
+  double scale = 1.0;                // subject size / template size
+  double cost = 1.0;                 // mean truncated squared residual / gate^2, in [0, 1]
+  int assigned = 0;
+};
+
+// points: the frame's present points (n x 3); up: unit vertical of the take.
+// gate: residual (metres, at template scale) beyond which a point is not
+// taken as a marker. Returns cost 1 and nothing assigned when n < 3.
+InitResult initialise_frame(const BodyModel& body, const Eigen::MatrixX3d& points, const Eigen::Vector3d& up,
+                            double gate);
+
+// The best of a coarse yaw grid then a refinement, for a rigid template:
+// exposed for tests. Returns yaw (radians, about `up`) and writes its cost.
+double search_yaw(const Eigen::MatrixX3d& upright_template, const Eigen::MatrixX3d& points, const Eigen::Vector3d& up,
+                  double gate, double* cost);
+
+}  // namespace mocaplabel::robust

@@ -1,0 +1,41 @@
+// Tunables of the robust labeler. Distances are fractions of the template's
+// height, so one set of defaults serves any subject size and unit-free
+// geometry; none is fitted to a particular take.
+#pragma once
+
+namespace mocaplabel::robust {
+
+struct RobustParams {
+  // Keep the fitted marker positions (frames, markers, 3) in the result;
+  // off by default to keep memory near the size of the take.
+  bool keep_positions = false;
+  // Gate of frame-to-frame tracking around the constant-velocity prediction,
+  // as a fraction of body height (0.06 of 1.75 m = 10.5 cm: a running foot's
+  // change of velocity between 60 Hz frames stays well inside it).
+  double track_gate = 0.06;
+  // Gate around a hidden marker's position predicted from its segment's
+  // visible mates (rigid fit), as a fraction of body height.
+  double fill_gate = 0.05;
+  // Tolerance on a segment's marker-to-marker distances when a whole segment
+  // is re-found from its structure, as a fraction of body height ...
+  double length_tolerance = 0.012;
+  // ... plus this fraction of the distance itself (soft tissue, joint play).
+  double length_slack = 0.08;
+  // Frames tried as starting points; the one whose template fit is best wins.
+  int init_candidates = 6;
+  // Re-initialise when fewer than this share of the markers keep a label
+  // while the frame has at least as many points as markers times this share.
+  double reinit_share = 0.5;
+  // Second sweep over the take in the other direction, merged with the first.
+  bool backward_pass = true;
+  // Re-measure each segment's marker geometry on the subject from the first
+  // sweep's confident frames before the second sweep (matters when the
+  // template is another subject).
+  bool refine_geometry = true;
+  // Give each fragment (trajectory id) the label most of its length carries.
+  bool fragment_vote = true;
+  // Labels with a confidence below this are dropped (-1).
+  double min_confidence = 0.0;
+};
+
+}  // namespace mocaplabel::robust

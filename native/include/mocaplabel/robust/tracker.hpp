@@ -1,0 +1,98 @@
+// The frame loop of the robust labeler: carries labels from one frame to the
+// next (in either direction) in three stages per frame:
+//   A. markers seen in the previous frame: constant-velocity prediction,
+//      gated optimal assignment (components of the gating graph solved
+//      separately, so the cost is near linear in the markers);
+//   B. a hidden marker whose segment still shows three markers: predicted by
+//      a rigid fit of the segment's reference shape, then gated assignment;
+//   C. a hidden marker whose segment shows fewer: searched among the free
+//      points by the segment's marker-to-marker distances (how a whole arm
+//      is found again when it comes back somewhere else).
+// When most markers are lost but the points are there, it re-initialises.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mocaplabel/core/point_frames.hpp"
+#include "mocaplabel/robust/body_model.hpp"
+#include "mocaplabel/robust/frame_points.hpp"
+#include "mocaplabel/robust/robust_params.hpp"
+
+namespace mocaplabel::robust {
+
+// Where a sweep writes: rows of the take's (frames, points) arrays, and
+// optionally (frames, markers, 3) estimated marker positions.
+struct SweepOutput {
+  std::int32_t* labels = nullptr;
+  float* confidence = nullptr;
+  float* positions = nullptr;  // may be null
+};
+
+class Tracker {
+ public:
+  // body: geometry used to track (possibly measured on the subject);
+  // templ: the untouched template, for re-initialisation. fragments may be
+  // null. All must outlive the tracker.
+  Tracker(const BodyModel& body, const BodyModel& templ, const PointFrames& take, const std::int32_t* fragments,
+          const RobustParams& params, const Eigen::Vector3d& up);
+
+  // Starts from `frame` whose labels (per slot, -1 = none) and confidences
+  // are already in `out`.
+  void seed(Index frame, const SweepOutput& out);
+  // Labels frame t from the state left by frame t - dir (dir = +1 or -1).
+  void step(Index t, int dir, const SweepOutput& out);
+
+  // Re-initialisations done so far.
+  int reinitialisations() const { return reinits_; }
+
+ private:
+  struct MarkerState {
+    Eigen::Vector3d pos = Eigen::Vector3d::Zero();
+    Eigen::Vector3d vel = Eigen::Vector3d::Zero();
+    Index last_seen = -1;
+    bool has_vel = false;
+    bool ever = false;
+  };
+
+  void stage_predicted(Index t, int dir);
+  void stage_rigid_fill(size_t set_index);
+  void stage_structure(size_t set_index);
+  void maybe_reinitialise();
+  // Solves the gated matches in edges_ for `rows`, component by component.
+  void assign_components(const std::vector<int>& rows, int stage);
+  void commit(Index t, const SweepOutput& out);
+  int linked_marker(Index row) const;
+
+  const BodyModel& body_;
+  const BodyModel& templ_;
+  const PointFrames& take_;
+  const std::int32_t* fragments_;
+  const RobustParams& params_;
+  Eigen::Vector3d up_;
+  double track_gate_, fill_gate_, length_tol_;
+
+  std::vector<MarkerState> state_;
+  FramePoints frame_;
+  std::vector<int> point_of_marker_;  // row in frame_ or -1
+  std::vector<int> marker_of_point_;  // marker or -1
+  std::vector<float> conf_;           // per marker, this frame
+  std::vector<Eigen::Vector3d> estimate_;  // per marker: where it is thought to be
+  std::vector<char> estimated_;            // estimate_ set by a prediction this frame
+  std::vector<std::int32_t> point_fragment_;
+  std::vector<std::pair<std::int32_t, int>> prev_fragments_;  // (fragment, marker), sorted
+  // scratch of the gated assignment
+  struct Edge {
+    int marker;
+    int point;
+    double cost;  // normalised: 1 = gate
+  };
+  std::vector<Edge> edges_;
+  std::vector<Eigen::Vector3d> predicted_;
+  std::vector<int> uf_;
+  int reinits_ = 0;
+};
+
+}  // namespace mocaplabel::robust

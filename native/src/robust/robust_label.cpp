@@ -1,0 +1,169 @@
+#include "mocaplabel/robust/robust_label.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "mocaplabel/core/errors.hpp"
+#include "mocaplabel/robust/body_model.hpp"
+#include "mocaplabel/robust/fragment_vote.hpp"
+#include "mocaplabel/robust/frame_points.hpp"
+#include "mocaplabel/robust/initialisation.hpp"
+#include "mocaplabel/robust/subject_geometry.hpp"
+#include "mocaplabel/robust/sweep_merge.hpp"
+#include "mocaplabel/robust/tracker.hpp"
+
+namespace mocaplabel::robust {
+namespace {
+
+// Labels of the first sweep trusted for measuring the subject.
+constexpr float kGeometryConfidence = 0.5f;
+
+struct Start {
+  Index frame = -1;
+  InitResult init;
+};
+
+// The init candidates: in each of n equal windows of the take, the frame
+// with the most points; the candidate whose template fit is cheapest wins.
+Start choose_start(const BodyModel& templ, const PointFrames& take, const Eigen::Vector3d& up, double gate, int n) {
+  Start best;
+  FramePoints fp;
+  const Index windows = std::max<Index>(1, std::min<Index>(n, take.frames));
+  for (Index w = 0; w < windows; ++w) {
+    const Index lo = take.frames * w / windows, hi = take.frames * (w + 1) / windows;
+    Index pick = -1, most = -1;
+    for (Index f = lo; f < hi; ++f) {
+      Index count = 0;
+      for (Index s = 0; s < take.points; ++s) count += take.present(f, s) ? 1 : 0;
+      if (count > most) most = count, pick = f;
+    }
+    if (pick < 0 || most < 3) continue;
+    gather_frame(take, pick, fp);
+    InitResult r = initialise_frame(templ, fp.xyz, up, gate);
+    const bool better = best.frame < 0 || r.cost < best.init.cost;
+    if (better) best = Start{pick, std::move(r)};
+  }
+  return best;
+}
+
+void write_start(const Start& start, const PointFrames& take, double gate, std::int32_t* labels, float* conf) {
+  FramePoints fp;
+  gather_frame(take, start.frame, fp);
+  const auto& a = start.init.point_of_marker;
+  const double g2 = gate * gate * start.init.scale * start.init.scale;
+  for (size_t m = 0; m < a.size(); ++m) {
+    if (a[m] < 0) continue;
+    const Index cell = start.frame * take.points + fp.slots[static_cast<size_t>(a[m])];
+    const double d2 = (fp.xyz.row(a[m]) - start.init.fitted.row(static_cast<Eigen::Index>(m))).squaredNorm();
+    labels[cell] = static_cast<std::int32_t>(m);
+    conf[cell] = static_cast<float>(std::exp(-4.5 * d2 / g2));
+  }
+}
+
+// One sweep: forward from `from` to `to_fwd` and backward from `from` to `to_bwd`
+// (inclusive), starting from the labels already in `out` at `from`.
+void sweep(Tracker& tracker, Index from, Index to_fwd, Index to_bwd, const SweepOutput& out,
+           ProgressReporter& progress, Index& done) {
+  tracker.seed(from, out);
+  for (Index t = from + 1; t <= to_fwd; ++t) {
+    tracker.step(t, +1, out);
+    progress.update(++done);
+  }
+  tracker.seed(from, out);
+  for (Index t = from - 1; t >= to_bwd; --t) {
+    tracker.step(t, -1, out);
+    progress.update(++done);
+  }
+}
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw InvalidArgument("RobustParams." + what);
+}
+
+}  // namespace
+
+void validate(const RobustParams& p) {
+  require(p.track_gate > 0.0 && p.track_gate < 1.0, "track_gate must be in (0, 1) (a fraction of body height)");
+  require(p.fill_gate > 0.0 && p.fill_gate < 1.0, "fill_gate must be in (0, 1) (a fraction of body height)");
+  require(p.length_tolerance > 0.0 && p.length_tolerance < 1.0, "length_tolerance must be in (0, 1)");
+  require(p.length_slack >= 0.0 && p.length_slack < 1.0, "length_slack must be in [0, 1)");
+  require(p.init_candidates >= 1 && p.init_candidates <= 1000, "init_candidates must be in [1, 1000]");
+  require(p.reinit_share > 0.0 && p.reinit_share <= 1.0, "reinit_share must be in (0, 1]");
+  require(p.min_confidence >= 0.0 && p.min_confidence <= 1.0, "min_confidence must be in [0, 1]");
+}
+
+Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const std::int32_t* fragments,
+                      const RobustParams& params, int up_axis, const ProgressFn& progress_fn) {
+  validate(params);
+  if (up_axis < 0 || up_axis > 2) throw InvalidArgument("up_axis must be 0 (X), 1 (Y) or 2 (Z)");
+  const int n_markers = model.marker_count();
+  Labeling out;
+  out.frames = take.frames;
+  out.points = take.points;
+  out.markers = n_markers;
+  const size_t cells = static_cast<size_t>(take.frames * take.points);
+  out.labels.assign(cells, -1);
+  out.confidence.assign(cells, 0.0f);
+  out.iterations.assign(static_cast<size_t>(take.frames), 0);
+  if (params.keep_positions)
+    out.positions.assign(static_cast<size_t>(take.frames * n_markers * 3), std::nanf(""));
+
+  const Index passes = params.backward_pass ? 2 : 1;
+  ProgressReporter progress(progress_fn, take.frames * passes);
+  if (take.frames == 0 || take.points == 0) {
+    progress.update(0);
+    return out;
+  }
+  Eigen::Vector3d up = Eigen::Vector3d::Zero();
+  up[up_axis] = 1.0;
+
+  const BodyModel templ(model);
+  const double init_gate = params.fill_gate * templ.height();
+  const Start start = choose_start(templ, take, up, init_gate, params.init_candidates);
+  progress.update(0);
+  if (start.frame < 0) return out;  // no frame with three points: nothing to label
+
+  BodyModel body = templ;
+  body.scale_shapes(start.init.scale);
+  SweepOutput first{out.labels.data(), out.confidence.data(), params.keep_positions ? out.positions.data() : nullptr};
+  write_start(start, take, init_gate, first.labels, first.confidence);
+  Index done = 1;
+  {
+    Tracker tracker(body, templ, take, fragments, params, up);
+    sweep(tracker, start.frame, take.frames - 1, 0, first, progress, done);
+  }
+
+  if (params.backward_pass && take.frames > 1) {
+    if (params.refine_geometry)
+      measure_subject_geometry(body, take, first.labels, first.confidence, kGeometryConfidence);
+    std::vector<std::int32_t> labels2(out.labels);
+    std::vector<float> conf2(out.confidence);
+    SweepOutput second{labels2.data(), conf2.data(), nullptr};
+    Tracker tracker(body, templ, take, fragments, params, up);
+    // Each frame is now reached from the other side: frames after the start
+    // from the last frame back, frames before it from the first frame on.
+    if (start.frame < take.frames - 1) sweep(tracker, take.frames - 1, take.frames - 1, start.frame + 1, second, progress, done);
+    if (start.frame > 0) sweep(tracker, 0, start.frame - 1, 0, second, progress, done);
+    merge_sweeps(take.frames, take.points, n_markers, out.labels.data(), out.confidence.data(), labels2.data(),
+                 conf2.data());
+  }
+  if (params.fragment_vote && fragments)
+    vote_fragments(take.frames, take.points, n_markers, fragments, out.labels.data(), out.confidence.data());
+
+  for (size_t c = 0; c < cells; ++c)
+    if (out.labels[c] >= 0 && out.confidence[c] < params.min_confidence) out.labels[c] = -1, out.confidence[c] = 0.0f;
+  if (params.keep_positions)
+    for (Index f = 0; f < take.frames; ++f)
+      for (Index s = 0; s < take.points; ++s) {
+        const std::int32_t m = out.labels[static_cast<size_t>(f * take.points + s)];
+        if (m < 0) continue;
+        const float* p = take.point(f, s);
+        std::copy(p, p + 3, out.positions.begin() + (f * n_markers + m) * 3);
+      }
+  progress.update(take.frames * passes);
+  return out;
+}
+
+}  // namespace mocaplabel::robust

@@ -1,0 +1,69 @@
+#include "mocaplabel/robust/subject_geometry.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <vector>
+
+namespace mocaplabel::robust {
+namespace {
+
+constexpr Index kMaxFrames = 2000;
+constexpr size_t kMinSamples = 10;
+
+double median(std::vector<double>& v) {
+  auto mid = v.begin() + static_cast<long>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+}  // namespace
+
+void measure_subject_geometry(BodyModel& body, const PointFrames& take, const std::int32_t* labels,
+                              const float* confidence, float min_confidence) {
+  const int n_markers = body.marker_count();
+  const Index stride = std::max<Index>(1, take.frames / kMaxFrames);
+  const auto& sets = body.fit_sets();
+  // Per fit set: the sampled frames' marker positions, rows = markers of the set.
+  std::vector<std::vector<Eigen::MatrixX3d>> samples(sets.size());
+  std::vector<Index> slot_of(static_cast<size_t>(n_markers));
+  for (Index f = 0; f < take.frames; f += stride) {
+    std::fill(slot_of.begin(), slot_of.end(), -1);
+    for (Index s = 0; s < take.points; ++s) {
+      const Index c = f * take.points + s;
+      if (labels[c] >= 0 && confidence[c] >= min_confidence) slot_of[static_cast<size_t>(labels[c])] = s;
+    }
+    for (size_t i = 0; i < sets.size(); ++i) {
+      const auto& ms = sets[i].markers;
+      if (!std::all_of(ms.begin(), ms.end(), [&](int m) { return slot_of[static_cast<size_t>(m)] >= 0; })) continue;
+      Eigen::MatrixX3d x(static_cast<Eigen::Index>(ms.size()), 3);
+      for (size_t k = 0; k < ms.size(); ++k) x.row(static_cast<Eigen::Index>(k)) = take.at(f, slot_of[static_cast<size_t>(ms[k])]);
+      samples[i].push_back(std::move(x));
+    }
+  }
+  for (size_t i = 0; i < sets.size(); ++i) {
+    const auto& frames = samples[i];
+    if (frames.size() < kMinSamples) continue;
+    const Eigen::Index n = static_cast<Eigen::Index>(sets[i].markers.size());
+    Eigen::MatrixXd lengths = Eigen::MatrixXd::Zero(n, n);
+    std::vector<double> d(frames.size());
+    for (Eigen::Index a = 0; a < n; ++a)
+      for (Eigen::Index b = a + 1; b < n; ++b) {
+        for (size_t k = 0; k < frames.size(); ++k) d[k] = (frames[k].row(a) - frames[k].row(b)).norm();
+        lengths(a, b) = lengths(b, a) = median(d);
+      }
+    size_t best = 0;
+    double best_err = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < frames.size(); ++k) {
+      double e = 0.0;
+      for (Eigen::Index a = 0; a < n; ++a)
+        for (Eigen::Index b = a + 1; b < n; ++b) {
+          const double r = (frames[k].row(a) - frames[k].row(b)).norm() - lengths(a, b);
+          e += r * r;
+        }
+      if (e < best_err) best_err = e, best = k;
+    }
+    body.set_geometry(i, frames[best], lengths);
+  }
+}
+
+}  // namespace mocaplabel::robust

@@ -1,0 +1,318 @@
+#include "mocaplabel/robust/tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "mocaplabel/robust/assignment.hpp"
+#include "mocaplabel/robust/initialisation.hpp"
+#include "mocaplabel/robust/rigid_fit.hpp"
+#include "mocaplabel/robust/structure_search.hpp"
+
+namespace mocaplabel::robust {
+namespace {
+
+int find_root(std::vector<int>& uf, int a) {
+  while (uf[a] != a) a = uf[a] = uf[uf[a]];
+  return a;
+}
+
+// Confidence of a match at normalised cost d^2 / gate^2: a Gaussian whose
+// sigma is a third of the gate.
+float match_confidence(double cost) { return static_cast<float>(std::exp(-4.5 * cost)); }
+
+}  // namespace
+
+Tracker::Tracker(const BodyModel& body, const BodyModel& templ, const PointFrames& take,
+                 const std::int32_t* fragments, const RobustParams& params, const Eigen::Vector3d& up)
+    : body_(body),
+      templ_(templ),
+      take_(take),
+      fragments_(fragments),
+      params_(params),
+      up_(up),
+      track_gate_(params.track_gate * body.height()),
+      fill_gate_(params.fill_gate * body.height()),
+      length_tol_(params.length_tolerance * body.height()) {
+  const int m = body.marker_count();
+  state_.resize(m);
+  point_of_marker_.assign(m, -1);
+  conf_.assign(m, 0.0f);
+  estimate_.assign(m, Eigen::Vector3d::Zero());
+  estimated_.assign(m, 0);
+  predicted_.assign(m, Eigen::Vector3d::Zero());
+}
+
+int Tracker::linked_marker(Index row) const {
+  const std::int32_t f = point_fragment_[static_cast<size_t>(row)];
+  if (f < 0) return -1;
+  auto it = std::lower_bound(prev_fragments_.begin(), prev_fragments_.end(), std::make_pair(f, -1));
+  return it != prev_fragments_.end() && it->first == f ? it->second : -1;
+}
+
+void Tracker::seed(Index frame, const SweepOutput& out) {
+  gather_frame(take_, frame, frame_);
+  const int n_markers = body_.marker_count();
+  std::fill(point_of_marker_.begin(), point_of_marker_.end(), -1);
+  marker_of_point_.assign(static_cast<size_t>(frame_.size()), -1);
+  point_fragment_.assign(static_cast<size_t>(frame_.size()), -1);
+  for (Index i = 0; i < frame_.size(); ++i) {
+    const Index cell = frame * take_.points + frame_.slots[static_cast<size_t>(i)];
+    const int m = out.labels[cell];
+    if (fragments_) point_fragment_[static_cast<size_t>(i)] = fragments_[cell];
+    if (m < 0 || m >= n_markers) continue;
+    point_of_marker_[m] = static_cast<int>(i);
+    marker_of_point_[static_cast<size_t>(i)] = m;
+    conf_[m] = out.confidence[cell];
+  }
+  for (int m = 0; m < n_markers; ++m) state_[m] = MarkerState{};
+  std::fill(estimated_.begin(), estimated_.end(), 0);
+  commit(frame, out);
+}
+
+void Tracker::step(Index t, int dir, const SweepOutput& out) {
+  gather_frame(take_, t, frame_);
+  const Index n = frame_.size();
+  std::fill(point_of_marker_.begin(), point_of_marker_.end(), -1);
+  std::fill(conf_.begin(), conf_.end(), 0.0f);
+  marker_of_point_.assign(static_cast<size_t>(n), -1);
+  point_fragment_.assign(static_cast<size_t>(n), -1);
+  if (fragments_)
+    for (Index i = 0; i < n; ++i)
+      point_fragment_[static_cast<size_t>(i)] = fragments_[t * take_.points + frame_.slots[static_cast<size_t>(i)]];
+
+  stage_predicted(t, dir);
+  const auto& sets = body_.fit_sets();
+  for (size_t f = 0; f < sets.size(); ++f) {
+    stage_rigid_fill(f);
+    stage_structure(f);
+  }
+  maybe_reinitialise();
+  commit(t, out);
+}
+
+void Tracker::stage_predicted(Index t, int dir) {
+  edges_.clear();
+  const int n_markers = body_.marker_count();
+  const double g2 = track_gate_ * track_gate_;
+  std::vector<int> rows;
+  for (int m = 0; m < n_markers; ++m) {
+    const auto& s = state_[m];
+    if (s.last_seen != t - dir) continue;
+    predicted_[m] = s.has_vel ? Eigen::Vector3d(s.pos + s.vel) : s.pos;
+    rows.push_back(m);
+  }
+  for (int m : rows) {
+    for (Index i = 0; i < frame_.size(); ++i) {
+      double d2 = (frame_.xyz.row(i).transpose() - predicted_[m]).squaredNorm() / g2;
+      // A point continuing the fragment this marker had is likely the same
+      // marker: its gate is doubled and its cost then quartered.
+      if (fragments_ && linked_marker(i) == m) d2 *= 1.0 / 16.0;
+      if (d2 < 1.0) edges_.push_back({m, static_cast<int>(i), d2});
+    }
+  }
+  assign_components(rows, 0);
+}
+
+void Tracker::assign_components(const std::vector<int>& rows, int stage) {
+  if (edges_.empty()) return;
+  const int n_markers = body_.marker_count();
+  const int n_points = static_cast<int>(frame_.size());
+  uf_.resize(static_cast<size_t>(n_markers + n_points));
+  for (size_t i = 0; i < uf_.size(); ++i) uf_[i] = static_cast<int>(i);
+  for (const auto& e : edges_) {
+    const int a = find_root(uf_, e.marker), b = find_root(uf_, n_markers + e.point);
+    if (a != b) uf_[a] = b;
+  }
+  const float stage_weight = stage == 0 ? 1.0f : 0.9f;
+  // Group edges by component root; most components are one marker and one point.
+  std::vector<int> roots;
+  roots.reserve(rows.size());
+  for (int m : rows) roots.push_back(find_root(uf_, m));
+  std::vector<int> comp_rows, comp_cols;
+  std::vector<char> done(static_cast<size_t>(n_markers + n_points), 0);
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const int root = roots[r];
+    if (done[static_cast<size_t>(root)]) continue;
+    done[static_cast<size_t>(root)] = 1;
+    comp_rows.clear();
+    comp_cols.clear();
+    for (size_t q = r; q < rows.size(); ++q)
+      if (roots[q] == root) comp_rows.push_back(rows[q]);
+    for (const auto& e : edges_)
+      if (find_root(uf_, e.marker) == root &&
+          std::find(comp_cols.begin(), comp_cols.end(), e.point) == comp_cols.end())
+        comp_cols.push_back(e.point);
+    if (comp_cols.empty()) continue;
+    if (comp_rows.size() == 1 && comp_cols.size() == 1) {
+      for (const auto& e : edges_)
+        if (e.marker == comp_rows[0]) {
+          point_of_marker_[e.marker] = e.point;
+          marker_of_point_[static_cast<size_t>(e.point)] = e.marker;
+          conf_[e.marker] = stage_weight * match_confidence(e.cost);
+        }
+      continue;
+    }
+    Eigen::MatrixXd cost = Eigen::MatrixXd::Constant(static_cast<Eigen::Index>(comp_rows.size()),
+                                                     static_cast<Eigen::Index>(comp_cols.size()), 2.0);
+    for (const auto& e : edges_) {
+      auto ri = std::find(comp_rows.begin(), comp_rows.end(), e.marker);
+      if (ri == comp_rows.end()) continue;
+      auto ci = std::find(comp_cols.begin(), comp_cols.end(), e.point);
+      cost(ri - comp_rows.begin(), ci - comp_cols.begin()) = e.cost;
+    }
+    const auto a = solve_assignment(cost, 1.0);
+    for (size_t i = 0; i < comp_rows.size(); ++i) {
+      if (a[i] < 0) continue;
+      const int m = comp_rows[i], p = comp_cols[static_cast<size_t>(a[i])];
+      point_of_marker_[m] = p;
+      marker_of_point_[static_cast<size_t>(p)] = m;
+      // A contested match is less sure than an uncontested one.
+      conf_[m] = stage_weight * 0.9f * match_confidence(cost(static_cast<Eigen::Index>(i), a[i]));
+    }
+  }
+}
+
+void Tracker::stage_rigid_fill(size_t set_index) {
+  const FitSet& set = body_.fit_sets()[set_index];
+  std::vector<int> seen, missing;
+  for (size_t i = 0; i < set.markers.size(); ++i) {
+    const int m = set.markers[i];
+    if (point_of_marker_[m] >= 0) seen.push_back(static_cast<int>(i));
+    else if (static_cast<int>(i) < set.own) missing.push_back(static_cast<int>(i));
+  }
+  if (missing.empty() || seen.size() < 3) return;
+  Eigen::MatrixX3d src(static_cast<Eigen::Index>(seen.size()), 3), dst(src.rows(), 3);
+  for (size_t k = 0; k < seen.size(); ++k) {
+    src.row(static_cast<Eigen::Index>(k)) = set.shape.row(seen[k]);
+    dst.row(static_cast<Eigen::Index>(k)) = frame_.xyz.row(point_of_marker_[set.markers[static_cast<size_t>(seen[k])]]);
+  }
+  const RigidTransform pose = fit_rigid(src, dst, {});
+  // A segment whose visible markers do not fit its shape cannot predict.
+  double worst = 0.0;
+  for (size_t k = 0; k < seen.size(); ++k)
+    worst = std::max(worst, (pose.apply(src.row(static_cast<Eigen::Index>(k)).transpose()) -
+                             dst.row(static_cast<Eigen::Index>(k)).transpose()).norm());
+  if (worst > fill_gate_) return;
+  edges_.clear();
+  std::vector<int> rows;
+  const double g2 = fill_gate_ * fill_gate_;
+  for (int i : missing) {
+    const int m = set.markers[static_cast<size_t>(i)];
+    predicted_[m] = pose.apply(set.shape.row(i).transpose());
+    estimate_[m] = predicted_[m];
+    estimated_[m] = 1;
+    rows.push_back(m);
+    for (Index p = 0; p < frame_.size(); ++p) {
+      if (marker_of_point_[static_cast<size_t>(p)] >= 0) continue;
+      const double d2 = (frame_.xyz.row(p).transpose() - predicted_[m]).squaredNorm() / g2;
+      if (d2 < 1.0) edges_.push_back({m, static_cast<int>(p), d2});
+    }
+  }
+  assign_components(rows, 1);
+}
+
+void Tracker::stage_structure(size_t set_index) {
+  const FitSet& set = body_.fit_sets()[set_index];
+  StructureQuery q;
+  for (size_t i = 0; i < set.markers.size(); ++i) {
+    const int m = set.markers[i];
+    if (point_of_marker_[m] >= 0) {
+      q.known.push_back({static_cast<int>(i), frame_.xyz.row(point_of_marker_[m]).transpose()});
+    } else if (static_cast<int>(i) < set.own) {
+      q.missing.push_back(static_cast<int>(i));
+    }
+  }
+  if (q.missing.empty() || q.known.empty()) return;
+  for (Index p = 0; p < frame_.size(); ++p)
+    if (marker_of_point_[static_cast<size_t>(p)] < 0) q.free_points.push_back(static_cast<int>(p));
+  if (q.free_points.empty()) return;
+  q.lengths = &set.lengths;
+  q.borrowed = static_cast<int>(set.markers.size()) > set.own ? set.own : -1;
+  q.tolerance = length_tol_;
+  q.slack = params_.length_slack;
+  const auto found = search_structure(q, frame_.xyz);
+  for (size_t k = 0; k < q.missing.size(); ++k) {
+    if (found.point[k] < 0) continue;
+    const int m = set.markers[static_cast<size_t>(q.missing[k])];
+    point_of_marker_[m] = found.point[k];
+    marker_of_point_[static_cast<size_t>(found.point[k])] = m;
+    conf_[m] = static_cast<float>(0.6 * found.quality[k]);
+  }
+}
+
+void Tracker::maybe_reinitialise() {
+  const int n_markers = body_.marker_count();
+  int labeled = 0;
+  for (int m = 0; m < n_markers; ++m) labeled += point_of_marker_[m] >= 0 ? 1 : 0;
+  const double want = params_.reinit_share * n_markers;
+  if (labeled >= want || static_cast<double>(frame_.size()) < want) return;
+  const InitResult init = initialise_frame(templ_, frame_.xyz, up_, params_.fill_gate * templ_.height());
+  if (init.assigned <= labeled || init.cost > 0.5) return;
+  ++reinits_;
+  std::fill(marker_of_point_.begin(), marker_of_point_.end(), -1);
+  for (int m = 0; m < n_markers; ++m) {
+    point_of_marker_[m] = init.point_of_marker[m];
+    conf_[m] = 0.0f;
+    if (point_of_marker_[m] < 0) continue;
+    marker_of_point_[static_cast<size_t>(point_of_marker_[m])] = m;
+    conf_[m] = static_cast<float>(0.5 * (1.0 - init.cost));
+    state_[m].has_vel = false;
+  }
+}
+
+void Tracker::commit(Index t, const SweepOutput& out) {
+  const int n_markers = body_.marker_count();
+  for (int m = 0; m < n_markers; ++m) {
+    auto& s = state_[m];
+    const int p = point_of_marker_[m];
+    if (p < 0) {
+      // Hidden: the segment's prediction when there was one, else where it was last seen.
+      if (!estimated_[m]) estimate_[m] = s.ever ? s.pos : Eigen::Vector3d::Constant(std::nan(""));
+      continue;
+    }
+    const Eigen::Vector3d x = frame_.xyz.row(p).transpose();
+    const bool consecutive = s.ever && std::abs(s.last_seen - t) == 1;
+    s.has_vel = consecutive;
+    if (consecutive) s.vel = x - s.pos;
+    s.pos = x;
+    s.last_seen = t;
+    s.ever = true;
+    estimate_[m] = x;
+  }
+  // A marker seen again after a gap has no velocity of its own yet: lend it
+  // the mean velocity of its segment's mates, so a fast foot is not lost.
+  for (const auto& set : body_.fit_sets()) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int count = 0;
+    for (int m : set.markers)
+      if (state_[m].last_seen == t && state_[m].has_vel) sum += state_[m].vel, ++count;
+    if (count == 0) continue;
+    for (int i = 0; i < set.own; ++i) {
+      auto& s = state_[set.markers[static_cast<size_t>(i)]];
+      if (s.last_seen == t && !s.has_vel) s.vel = sum / count, s.has_vel = true;
+    }
+  }
+  const Index row = t * take_.points;
+  for (Index i = 0; i < frame_.size(); ++i) {
+    const Index cell = row + frame_.slots[static_cast<size_t>(i)];
+    const int m = marker_of_point_[static_cast<size_t>(i)];
+    out.labels[cell] = m;
+    out.confidence[cell] = m >= 0 ? conf_[m] : 0.0f;
+  }
+  if (out.positions) {
+    float* pos = out.positions + t * n_markers * 3;
+    for (int m = 0; m < n_markers; ++m)
+      for (int k = 0; k < 3; ++k) pos[m * 3 + k] = static_cast<float>(estimate_[m][k]);
+  }
+  prev_fragments_.clear();
+  if (fragments_)
+    for (Index i = 0; i < frame_.size(); ++i) {
+      const int m = marker_of_point_[static_cast<size_t>(i)];
+      if (m >= 0 && point_fragment_[static_cast<size_t>(i)] >= 0)
+        prev_fragments_.push_back({point_fragment_[static_cast<size_t>(i)], m});
+    }
+  std::sort(prev_fragments_.begin(), prev_fragments_.end());
+  std::fill(estimated_.begin(), estimated_.end(), 0);
+}
+
+}  // namespace mocaplabel::robust
