@@ -58,6 +58,21 @@ BodyModel::BodyModel(const SkeletonModel& model) : rest_(model.rest()) {
     fit_sets_.push_back(std::move(f));
   }
 
+  build_neighbours();
+
+  // Depth of each segment below its root, counting only segments with markers.
+  const auto& seg_parent = model.marker_set().segment_parents();
+  for (int m = 0; m < n_markers; ++m) {
+    int depth = 0;
+    for (int a = seg_parent[marker_segment[m]]; a != -1; a = seg_parent[a])
+      if (!by_segment[a].empty()) ++depth;
+    if (depth <= 1) trunk_.push_back(m);
+  }
+  if (trunk_.size() < 3) {
+    trunk_.resize(static_cast<size_t>(n_markers));
+    for (int m = 0; m < n_markers; ++m) trunk_[m] = m;
+  }
+
   const Eigen::RowVector3d mean = rest_.colwise().mean();
   const Eigen::MatrixX3d centred = rest_.rowwise() - mean;
   if (n_markers >= 2) {
@@ -80,14 +95,28 @@ BodyModel::BodyModel(const SkeletonModel& model) : rest_(model.rest()) {
   }
 }
 
+void BodyModel::build_neighbours() {
+  neighbours_.assign(static_cast<size_t>(rest_.rows()), {});
+  for (const auto& f : fit_sets_)
+    for (size_t a = 0; a < f.markers.size(); ++a)
+      for (size_t b = 0; b < f.markers.size(); ++b) {
+        if (a == b) continue;
+        const bool joint = static_cast<int>(a) >= f.own || static_cast<int>(b) >= f.own;
+        neighbours_[static_cast<size_t>(f.markers[a])].push_back(
+            {f.markers[b], f.lengths(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)), joint});
+      }
+}
+
 void BodyModel::set_shape(size_t i, const Eigen::MatrixX3d& shape) {
   fit_sets_[i].shape = shape;
   fit_sets_[i].lengths = pair_lengths(shape);
+  build_neighbours();
 }
 
 void BodyModel::set_geometry(size_t i, const Eigen::MatrixX3d& shape, const Eigen::MatrixXd& lengths) {
   fit_sets_[i].shape = shape;
   fit_sets_[i].lengths = lengths;
+  build_neighbours();
 }
 
 void BodyModel::scale_shapes(double s) {
@@ -97,6 +126,7 @@ void BodyModel::scale_shapes(double s) {
   }
   height_ *= s;
   spacing_ *= s;
+  build_neighbours();
 }
 
 }  // namespace mocaplabel::robust

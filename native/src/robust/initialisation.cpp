@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Geometry>
 
@@ -36,43 +37,236 @@ Eigen::MatrixX3d place(const Eigen::MatrixX3d& shape, const Eigen::Matrix3d& r, 
   return out;
 }
 
-// Pose of every marker's segment from the markers assigned so far; segments
-// with fewer than three assigned markers in their fit set keep their parent's pose.
-Eigen::MatrixX3d articulated_prediction(const BodyModel& body, const RigidTransform& whole,
-                                        const Eigen::MatrixX3d& points, const std::vector<int>& assigned) {
+// Orientations tried for a limb about its joint: identity plus rotations of
+// 30..180 degrees about 32 axes spread over the sphere (about 30 degrees apart).
+const std::vector<Eigen::Matrix3d>& limb_rotations() {
+  static const std::vector<Eigen::Matrix3d> rotations = [] {
+    std::vector<Eigen::Matrix3d> r{Eigen::Matrix3d::Identity()};
+    const int axes = 32;
+    for (int i = 0; i < axes; ++i) {
+      const double z = 1.0 - (2.0 * i + 1.0) / axes;
+      const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
+      const double phi = i * kPi * (3.0 - std::sqrt(5.0));
+      const Eigen::Vector3d axis(rho * std::cos(phi), rho * std::sin(phi), z);
+      for (int k = 1; k <= 6; ++k) r.push_back(Eigen::AngleAxisd(k * kPi / 6.0, axis).toRotationMatrix());
+    }
+    return r;
+  }();
+  return rotations;
+}
+
+// Fits one segment (its own markers, and the joint pivot when it has a
+// parent) among the points not yet taken by its ancestors.
+class SegmentFitter {
+ public:
+  SegmentFitter(const Eigen::MatrixX3d& rest, const Eigen::MatrixX3d& points, double gate, double scale)
+      : rest_(rest), points_(points), gate_(gate), scale_(scale), taken_(static_cast<size_t>(points.rows()), 0) {}
+
+  // Summed truncated squared distance of the predicted markers to their nearest free points.
+  double nearest_cost(const RigidTransform& pose, const std::vector<int>& own) const {
+    const double g2 = gate_ * gate_;
+    double total = 0.0;
+    for (int m : own) {
+      const Eigen::Vector3d x = pose.apply(rest_.row(m).transpose());
+      double best = g2;
+      for (Eigen::Index p = 0; p < points_.rows(); ++p)
+        if (!taken_[static_cast<size_t>(p)]) best = std::min(best, (points_.row(p).transpose() - x).squaredNorm());
+      total += best;
+    }
+    return total;
+  }
+
+  // Optimal assignment of the segment's markers to free points; returns its cost.
+  double assign(const RigidTransform& pose, const std::vector<int>& own, double gate, std::vector<int>& rows) const {
+    std::vector<int> free;
+    for (Eigen::Index p = 0; p < points_.rows(); ++p)
+      if (!taken_[static_cast<size_t>(p)]) free.push_back(static_cast<int>(p));
+    Eigen::MatrixXd cost(static_cast<Eigen::Index>(own.size()), static_cast<Eigen::Index>(free.size()));
+    for (size_t i = 0; i < own.size(); ++i) {
+      const Eigen::Vector3d x = pose.apply(rest_.row(own[i]).transpose());
+      for (size_t j = 0; j < free.size(); ++j)
+        cost(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = (points_.row(free[j]).transpose() - x).squaredNorm();
+    }
+    double total = 0.0;
+    const auto a = solve_assignment(cost, gate * gate, &total);
+    rows.assign(own.size(), -1);
+    for (size_t i = 0; i < own.size(); ++i)
+      if (a[i] >= 0) rows[i] = free[static_cast<size_t>(a[i])];
+    return total;
+  }
+
+  // A few rounds of assign + rigid refit (scale fixed), the pivot held as a
+  // fixed correspondence.
+  RigidTransform refine(RigidTransform pose, const std::vector<int>& own, int pivot_marker,
+                        const Eigen::Vector3d* pivot, double* cost) const {
+    std::vector<int> rows;
+    for (int it = 0; it < 4; ++it) {
+      assign(pose, own, 2.0 * gate_, rows);
+      std::vector<Eigen::Vector3d> src, dst;
+      for (size_t i = 0; i < own.size(); ++i)
+        if (rows[i] >= 0) src.push_back(scale_ * rest_.row(own[i]).transpose()), dst.push_back(points_.row(rows[i]).transpose());
+      if (pivot) src.push_back(scale_ * rest_.row(pivot_marker).transpose()), dst.push_back(*pivot);
+      if (src.size() < 3) break;
+      Eigen::MatrixX3d a(static_cast<Eigen::Index>(src.size()), 3), b(a.rows(), 3);
+      for (size_t i = 0; i < src.size(); ++i) a.row(static_cast<Eigen::Index>(i)) = src[i], b.row(static_cast<Eigen::Index>(i)) = dst[i];
+      RigidTransform t = fit_rigid(a, b, {});
+      t.scale = scale_;
+      pose = t;
+    }
+    *cost = assign(pose, own, gate_, rows);
+    return pose;
+  }
+
+  void take(const std::vector<int>& rows) {
+    for (int r : rows)
+      if (r >= 0) taken_[static_cast<size_t>(r)] = 1;
+  }
+
+ private:
+  const Eigen::MatrixX3d& rest_;
+  const Eigen::MatrixX3d& points_;
+  double gate_, scale_;
+  std::vector<char> taken_;
+};
+
+// Poses every segment in parent-first order: the trunk from the whole-body
+// fit, each limb by trying orientations about its joint, so bent arms and
+// legs in stride are found although the template stands straight.
+Eigen::MatrixX3d fit_segments(const BodyModel& body, const RigidTransform& whole, const Eigen::MatrixX3d& points,
+                              double gate) {
   const auto& rest = body.rest();
   const auto& sets = body.fit_sets();
   const auto& set_of = body.fit_set_of_marker();
+  SegmentFitter fitter(rest, points, gate, whole.scale);
   std::vector<RigidTransform> pose(sets.size(), whole);
+  std::vector<int> point_of(static_cast<size_t>(rest.rows()), -1);
   Eigen::MatrixX3d pred(rest.rows(), 3);
   for (Eigen::Index m = 0; m < rest.rows(); ++m) pred.row(m) = whole.apply(rest.row(m).transpose()).transpose();
   for (size_t f = 0; f < sets.size(); ++f) {
     const auto& set = sets[f];
-    RigidTransform inherited = whole;
-    if (static_cast<int>(set.markers.size()) > set.own) {
-      const int parent_set = set_of[set.markers.back()];
-      if (parent_set >= 0 && static_cast<size_t>(parent_set) < f) inherited = pose[parent_set];
+    const std::vector<int> own(set.markers.begin(), set.markers.begin() + set.own);
+    double cost = 0.0;
+    if (static_cast<int>(set.markers.size()) == set.own) {
+      pose[f] = fitter.refine(whole, own, -1, nullptr, &cost);
+    } else {
+      const int pivot_marker = set.markers.back();
+      const int parent_set = set_of[pivot_marker];
+      const RigidTransform parent = parent_set >= 0 ? pose[parent_set] : whole;
+      const Eigen::Vector3d pivot = point_of[pivot_marker] >= 0 ? Eigen::Vector3d(points.row(point_of[pivot_marker]).transpose())
+                                                                : parent.apply(rest.row(pivot_marker).transpose());
+      // Rank the orientations by a cheap nearest-point cost, refine the best few.
+      std::vector<std::pair<double, size_t>> ranked;
+      const auto& rotations = limb_rotations();
+      for (size_t r = 0; r < rotations.size(); ++r) {
+        RigidTransform t = parent;
+        t.rotation = rotations[r] * parent.rotation;
+        t.translation = pivot - t.scale * (t.rotation * rest.row(pivot_marker).transpose());
+        ranked.push_back({fitter.nearest_cost(t, own), r});
+      }
+      const size_t keep = std::min<size_t>(3, ranked.size());
+      std::partial_sort(ranked.begin(), ranked.begin() + static_cast<long>(keep), ranked.end());
+      double best = std::numeric_limits<double>::infinity();
+      for (size_t k = 0; k < keep; ++k) {
+        RigidTransform t = parent;
+        t.rotation = rotations[ranked[k].second] * parent.rotation;
+        t.translation = pivot - t.scale * (t.rotation * rest.row(pivot_marker).transpose());
+        double c = 0.0;
+        t = fitter.refine(t, own, pivot_marker, &pivot, &c);
+        if (c < best) best = c, pose[f] = t;
+      }
     }
     std::vector<int> rows;
-    for (int m : set.markers)
-      if (assigned[m] >= 0) rows.push_back(m);
-    pose[f] = inherited;
-    if (rows.size() >= 3) {
-      Eigen::MatrixX3d src(static_cast<Eigen::Index>(rows.size()), 3), dst(src.rows(), 3);
-      for (size_t i = 0; i < rows.size(); ++i) {
-        src.row(static_cast<Eigen::Index>(i)) = whole.scale * rest.row(rows[i]);
-        dst.row(static_cast<Eigen::Index>(i)) = points.row(assigned[rows[i]]);
-      }
-      RigidTransform t = fit_rigid(src, dst, {});
-      t.scale = whole.scale;
-      pose[f] = t;
-    }
-    for (int i = 0; i < set.own; ++i) {
-      const int m = set.markers[static_cast<size_t>(i)];
-      pred.row(m) = pose[f].apply(rest.row(m).transpose()).transpose();
+    fitter.assign(pose[f], own, gate, rows);
+    fitter.take(rows);
+    for (size_t i = 0; i < own.size(); ++i) {
+      point_of[static_cast<size_t>(own[i])] = rows[i];
+      pred.row(own[i]) = pose[f].apply(rest.row(own[i]).transpose()).transpose();
     }
   }
   return pred;
+}
+
+// Sum of squared residuals of the rigid fit of a fit set's reference shape
+// to its assigned points (scale free), over the assigned rows only.
+double shape_residual(const BodyModel& body, const FitSet& set, const Eigen::MatrixX3d& points,
+                      const std::vector<int>& assigned) {
+  std::vector<int> rows;  // own markers only: the parent's marker moves with the joint
+  for (size_t i = 0; i < static_cast<size_t>(set.own); ++i)
+    if (assigned[static_cast<size_t>(set.markers[i])] >= 0) rows.push_back(static_cast<int>(i));
+  if (rows.size() < 3) return 0.0;
+  Eigen::MatrixX3d src(static_cast<Eigen::Index>(rows.size()), 3), dst(src.rows(), 3);
+  for (size_t k = 0; k < rows.size(); ++k) {
+    src.row(static_cast<Eigen::Index>(k)) = body.rest().row(set.markers[static_cast<size_t>(rows[k])]);
+    dst.row(static_cast<Eigen::Index>(k)) = points.row(assigned[static_cast<size_t>(set.markers[static_cast<size_t>(rows[k])])]);
+  }
+  const RigidTransform t = fit_rigid(src, dst, {}, true);
+  double r = 0.0;
+  for (Eigen::Index k = 0; k < src.rows(); ++k) r += (t.apply(src.row(k).transpose()) - dst.row(k).transpose()).squaredNorm();
+  return r;
+}
+
+// How well the labels fit the body: per marker, the residual of its
+// segment's rigid fit to the assigned points (or of its prediction where the
+// segment has too few), truncated at the gate; unassigned markers count 1.
+// Unlike the assignment cost this sees exchanged and misplaced markers.
+double structure_cost(const BodyModel& body, const Eigen::MatrixX3d& points, const std::vector<int>& assigned,
+                      const Eigen::MatrixX3d& pred, double gate) {
+  const double g2 = gate * gate;
+  double total = 0.0;
+  for (const auto& set : body.fit_sets()) {
+    std::vector<int> rows;
+    for (size_t i = 0; i < set.markers.size(); ++i)
+      if (assigned[static_cast<size_t>(set.markers[i])] >= 0) rows.push_back(static_cast<int>(i));
+    RigidTransform t;
+    const bool fitted = rows.size() >= 3;
+    if (fitted) {
+      Eigen::MatrixX3d src(static_cast<Eigen::Index>(rows.size()), 3), dst(src.rows(), 3);
+      for (size_t k = 0; k < rows.size(); ++k) {
+        const int m = set.markers[static_cast<size_t>(rows[k])];
+        src.row(static_cast<Eigen::Index>(k)) = body.rest().row(m);
+        dst.row(static_cast<Eigen::Index>(k)) = points.row(assigned[static_cast<size_t>(m)]);
+      }
+      t = fit_rigid(src, dst, {}, true);
+    }
+    for (int i = 0; i < set.own; ++i) {
+      const int m = set.markers[static_cast<size_t>(i)];
+      const int p = assigned[static_cast<size_t>(m)];
+      if (p < 0) {
+        total += 1.0;
+        continue;
+      }
+      const Eigen::Vector3d at = fitted ? t.apply(body.rest().row(m).transpose()) : Eigen::Vector3d(pred.row(m).transpose());
+      total += std::min(1.0, (points.row(p).transpose() - at).squaredNorm() / g2);
+    }
+  }
+  return total / static_cast<double>(std::max<Eigen::Index>(1, body.rest().rows()));
+}
+
+// Nearest-prediction assignment can settle on a segment's mirror image (two
+// of its markers exchanged); a rigid fit tells the two apart, so keep
+// exchanging pairs while that lowers the segment's shape residual.
+void unswap_mirrored_pairs(const BodyModel& body, const Eigen::MatrixX3d& points, std::vector<int>& assigned) {
+  for (const auto& set : body.fit_sets()) {
+    // Smaller sets are left to the take-level check (swap_check), which
+    // votes over many frames instead of trusting one.
+    if (set.own < 4) continue;
+    for (int round = 0; round < 3; ++round) {
+      const double now = shape_residual(body, set, points, assigned);
+      double best = now;
+      int best_a = -1, best_b = -1;
+      for (int i = 0; i < set.own; ++i)
+        for (int j = i + 1; j < set.own; ++j) {
+          const int a = set.markers[static_cast<size_t>(i)], b = set.markers[static_cast<size_t>(j)];
+          std::swap(assigned[static_cast<size_t>(a)], assigned[static_cast<size_t>(b)]);
+          const double r = shape_residual(body, set, points, assigned);
+          std::swap(assigned[static_cast<size_t>(a)], assigned[static_cast<size_t>(b)]);
+          if (r < best) best = r, best_a = a, best_b = b;
+        }
+      // Only a clear improvement: noise alone must not exchange labels.
+      if (best_a < 0 || best > 0.5 * now) break;
+      std::swap(assigned[static_cast<size_t>(best_a)], assigned[static_cast<size_t>(best_b)]);
+    }
+  }
 }
 
 }  // namespace
@@ -111,8 +305,14 @@ InitResult initialise_frame(const BodyModel& body, const Eigen::MatrixX3d& point
   out.fitted = Eigen::MatrixX3d::Zero(n_markers, 3);
   if (points.rows() < 3) return out;
 
+  // The heading is searched with the trunk only (limbs may be anywhere) and
+  // a gate three times wider than the final one (the pose is not known yet).
+  const auto& trunk = body.trunk_markers();
+  Eigen::MatrixX3d trunk_rest(static_cast<Eigen::Index>(trunk.size()), 3);
+  for (size_t i = 0; i < trunk.size(); ++i) trunk_rest.row(static_cast<Eigen::Index>(i)) = body.rest().row(trunk[i]);
   const Eigen::RowVector3d rest_mean = body.rest().colwise().mean();
-  const Eigen::MatrixX3d centred = body.rest().rowwise() - rest_mean;
+  const Eigen::MatrixX3d centred = trunk_rest.rowwise() - rest_mean;
+  const double coarse_gate = 3.0 * gate;
   const Eigen::VectorXd heights = points * up;
   const double extent = heights.maxCoeff() - heights.minCoeff();
   const double scale = std::clamp(extent / body.height(), 0.5, 2.0);
@@ -127,7 +327,7 @@ InitResult initialise_frame(const BodyModel& body, const Eigen::MatrixX3d& point
     for (double s : {scale * 0.95, scale * 1.05}) {
       const Eigen::MatrixX3d shape = s * (centred * upright.transpose());
       double c = 1.0;
-      const double yaw = search_yaw(shape, points, up, gate * s, &c);
+      const double yaw = search_yaw(shape, points, up, coarse_gate * s, &c);
       if (c < best) {
         best = c;
         whole.rotation = Eigen::AngleAxisd(yaw, up).toRotationMatrix() * upright;
@@ -137,32 +337,31 @@ InitResult initialise_frame(const BodyModel& body, const Eigen::MatrixX3d& point
     }
   }
 
-  // Articulated ICP: assign, refit the whole body, then each segment from the
-  // markers it holds; the gate tightens once the pose is roughly right.
+  // Settle the whole body (rigid + scale) on the points a few times, then
+  // pose segment by segment.
   std::vector<int> assigned(static_cast<size_t>(n_markers), -1);
   Eigen::MatrixX3d pred(n_markers, 3);
-  for (Eigen::Index m = 0; m < n_markers; ++m) pred.row(m) = whole.apply(body.rest().row(m).transpose()).transpose();
-  const double final_gate = gate * whole.scale;
-  for (int it = 0; it < 10; ++it) {
-    const double g = it < 4 ? 2.0 * final_gate : final_gate;
-    assignment_cost(pred, points, g, &assigned);
-    if (it < 4) {
-      std::vector<int> rows;
-      for (Eigen::Index m = 0; m < n_markers; ++m)
-        if (assigned[m] >= 0) rows.push_back(static_cast<int>(m));
-      if (rows.size() >= 3) {
-        Eigen::MatrixX3d src(static_cast<Eigen::Index>(rows.size()), 3), dst(src.rows(), 3);
-        for (size_t i = 0; i < rows.size(); ++i) {
-          src.row(static_cast<Eigen::Index>(i)) = body.rest().row(rows[i]);
-          dst.row(static_cast<Eigen::Index>(i)) = points.row(assigned[rows[i]]);
-        }
-        RigidTransform t = fit_rigid(src, dst, {}, true);
-        if (t.scale > 0.5 * scale && t.scale < 2.0 * scale) whole = t;
-      }
+  for (int it = 0; it < 4; ++it) {
+    Eigen::MatrixX3d trunk_pred(trunk_rest.rows(), 3);
+    for (Eigen::Index i = 0; i < trunk_rest.rows(); ++i) trunk_pred.row(i) = whole.apply(trunk_rest.row(i).transpose()).transpose();
+    assignment_cost(trunk_pred, points, (it < 2 ? coarse_gate : 2.0 * gate) * whole.scale, &assigned);
+    std::vector<int> rows;
+    for (size_t i = 0; i < trunk.size(); ++i)
+      if (assigned[i] >= 0) rows.push_back(static_cast<int>(i));
+    if (rows.size() < 3) break;
+    Eigen::MatrixX3d src(static_cast<Eigen::Index>(rows.size()), 3), dst(src.rows(), 3);
+    for (size_t i = 0; i < rows.size(); ++i) {
+      src.row(static_cast<Eigen::Index>(i)) = trunk_rest.row(rows[i]);
+      dst.row(static_cast<Eigen::Index>(i)) = points.row(assigned[static_cast<size_t>(rows[i])]);
     }
-    pred = articulated_prediction(body, whole, points, assigned);
+    RigidTransform t = fit_rigid(src, dst, {}, true);
+    if (t.scale > 0.8 * scale && t.scale < 1.25 * scale) whole = t;
   }
-  out.cost = assignment_cost(pred, points, final_gate, &assigned);
+  const double final_gate = gate * whole.scale;
+  pred = fit_segments(body, whole, points, final_gate);
+  assignment_cost(pred, points, final_gate, &assigned);
+  unswap_mirrored_pairs(body, points, assigned);
+  out.cost = structure_cost(body, points, assigned, pred, final_gate);
   out.point_of_marker = assigned;
   out.fitted = pred;
   out.scale = whole.scale;

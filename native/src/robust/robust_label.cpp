@@ -11,6 +11,7 @@
 #include "mocaplabel/robust/frame_points.hpp"
 #include "mocaplabel/robust/initialisation.hpp"
 #include "mocaplabel/robust/subject_geometry.hpp"
+#include "mocaplabel/robust/swap_check.hpp"
 #include "mocaplabel/robust/sweep_merge.hpp"
 #include "mocaplabel/robust/tracker.hpp"
 
@@ -134,6 +135,7 @@ Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const
     Tracker tracker(body, templ, take, fragments, params, up);
     sweep(tracker, start.frame, take.frames - 1, 0, first, progress, done);
   }
+  exchange_mirrored_labels(body, take, first.labels);
 
   if (params.backward_pass && take.frames > 1) {
     if (params.refine_geometry)

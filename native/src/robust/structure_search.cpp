@@ -6,6 +6,12 @@
 namespace mocaplabel::robust {
 namespace {
 
+// Squared normalised error of a distance, or -1 when out of tolerance.
+double distance_error(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double length, double tolerance) {
+  const double e = ((a - b).norm() - length) / tolerance;
+  return std::abs(e) < 1.0 ? e * e : -1.0;
+}
+
 struct Search {
   const StructureQuery& q;
   const Eigen::MatrixX3d& points;
@@ -15,29 +21,20 @@ struct Search {
   int best_count = -1;
   double best_total = 0.0;
   int nodes = 0;
-  int need = 2;
 
-  double tolerance(int a, int b) const {
-    const double l = (*q.lengths)(a, b);
-    const double slack = (a == q.borrowed || b == q.borrowed) ? 3.0 * q.slack : q.slack;
-    return q.tolerance + slack * l;
-  }
-
-  // Squared normalised error of a distance, or a negative value when out of tolerance.
-  double distance_error(int a, const Eigen::Vector3d& pa, int b, const Eigen::Vector3d& pb) const {
-    const double e = ((pa - pb).norm() - (*q.lengths)(a, b)) / tolerance(a, b);
-    return std::abs(e) < 1.0 ? e * e : -1.0;
+  int support(size_t i, const std::vector<int>& pick) const {
+    int n = static_cast<int>(q.known[i].size());
+    for (size_t j = 0; j < pick.size(); ++j)
+      if (j != i && pick[j] >= 0 && q.pair_tolerance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) > 0.0) ++n;
+    return n;
   }
 
   void leaf() {
-    const size_t k = q.missing.size();
     int count = 0;
     double total = 0.0;
-    for (size_t i = 0; i < k; ++i) {
+    for (size_t i = 0; i < chosen.size(); ++i) {
       if (chosen[i] < 0) continue;
-      int others = 0;
-      for (size_t j = 0; j < k; ++j) others += (j != i && chosen[j] >= 0) ? 1 : 0;
-      if (static_cast<int>(q.known.size()) + others < need) return;  // too little support
+      if (support(i, chosen) < q.need[i]) return;
       ++count;
       total += err[i];
     }
@@ -51,16 +48,16 @@ struct Search {
 
   void dfs(size_t depth) {
     if (++nodes > q.node_limit) return;
-    if (depth == q.missing.size()) return leaf();
-    const int a = q.missing[depth];
+    if (depth == chosen.size()) return leaf();
     for (const auto& [p, e0] : candidates[depth]) {
-      if (std::find(chosen.begin(), chosen.begin() + static_cast<long>(depth), p) != chosen.begin() + static_cast<long>(depth))
-        continue;
+      bool ok = std::find(chosen.begin(), chosen.begin() + static_cast<long>(depth), p) ==
+                chosen.begin() + static_cast<long>(depth);
       double e = e0;
-      bool ok = true;
       for (size_t j = 0; j < depth && ok; ++j) {
-        if (chosen[j] < 0) continue;
-        const double d = distance_error(a, points.row(p).transpose(), q.missing[j], points.row(chosen[j]).transpose());
+        const double tol = q.pair_tolerance(static_cast<Eigen::Index>(depth), static_cast<Eigen::Index>(j));
+        if (chosen[j] < 0 || tol <= 0.0) continue;
+        const double d = distance_error(points.row(p).transpose(), points.row(chosen[j]).transpose(),
+                                        q.pair_length(static_cast<Eigen::Index>(depth), static_cast<Eigen::Index>(j)), tol);
         if (d < 0.0) ok = false;
         else e += d;
       }
@@ -78,18 +75,17 @@ struct Search {
 }  // namespace
 
 StructureMatch search_structure(const StructureQuery& q, const Eigen::MatrixX3d& points) {
-  const size_t k = q.missing.size();
+  const size_t k = q.known.size();
   StructureMatch out{std::vector<int>(k, -1), std::vector<double>(k, 0.0)};
-  if (k == 0 || !q.lengths) return out;
-  Search s{q, points, {}, std::vector<int>(k, -1), {}, std::vector<double>(k, 0.0), {}};
-  s.need = std::min<int>(2, static_cast<int>(q.lengths->rows()) - 1);
-  s.candidates.resize(k);
+  if (k == 0) return out;
+  Search s{q, points, std::vector<std::vector<std::pair<int, double>>>(k), std::vector<int>(k, -1), {},
+           std::vector<double>(k, 0.0), {}};
   for (size_t i = 0; i < k; ++i) {
     for (int p : q.free_points) {
       double e = 0.0;
       bool ok = true;
-      for (const auto& kn : q.known) {
-        const double d = s.distance_error(q.missing[i], points.row(p).transpose(), kn.index, kn.position);
+      for (const auto& c : q.known[i]) {
+        const double d = distance_error(points.row(p).transpose(), c.at, c.length, c.tolerance);
         if (d < 0.0) {
           ok = false;
           break;
@@ -106,10 +102,8 @@ StructureMatch search_structure(const StructureQuery& q, const Eigen::MatrixX3d&
   if (s.best_count <= 0) return out;
   for (size_t i = 0; i < k; ++i) {
     if (s.best[i] < 0) continue;
-    int constraints = static_cast<int>(q.known.size());
-    for (size_t j = 0; j < k; ++j) constraints += (j != i && s.best[j] >= 0) ? 1 : 0;
     out.point[i] = s.best[i];
-    out.quality[i] = std::max(1e-3, 1.0 - s.best_err[i] / std::max(constraints, 1));
+    out.quality[i] = std::max(1e-3, 1.0 - s.best_err[i] / std::max(s.support(i, s.best), 1));
   }
   return out;
 }

@@ -209,34 +209,72 @@ void Tracker::stage_rigid_fill(size_t set_index) {
     }
   }
   assign_components(rows, 1);
+  // The rigid fit may lean on a parent marker across a joint: keep only
+  // matches whose distances to the segment's own markers hold.
+  for (int m : rows) {
+    const int p = point_of_marker_[static_cast<size_t>(m)];
+    if (p < 0 || distances_agree(m, p)) continue;
+    point_of_marker_[static_cast<size_t>(m)] = -1;
+    marker_of_point_[static_cast<size_t>(p)] = -1;
+    conf_[static_cast<size_t>(m)] = 0.0f;
+  }
+}
+
+double Tracker::tolerance(const Neighbour& n) const {
+  return length_tol_ + params_.length_slack * n.length * (n.across_joint ? 3.0 : 1.0);
+}
+
+bool Tracker::distances_agree(int marker, Index row) const {
+  for (const auto& n : body_.neighbours()[static_cast<size_t>(marker)]) {
+    const int p = point_of_marker_[static_cast<size_t>(n.marker)];
+    if (p < 0 || n.across_joint) continue;
+    const double d = (frame_.xyz.row(row) - frame_.xyz.row(p)).norm();
+    if (std::abs(d - n.length) > tolerance(n)) return false;
+  }
+  return true;
 }
 
 void Tracker::stage_structure(size_t set_index) {
   const FitSet& set = body_.fit_sets()[set_index];
+  std::vector<int> missing;  // markers
+  std::vector<int> index;    // their rows in the fit set
+  for (int i = 0; i < set.own; ++i)
+    if (point_of_marker_[set.markers[static_cast<size_t>(i)]] < 0) missing.push_back(set.markers[static_cast<size_t>(i)]), index.push_back(i);
+  if (missing.empty()) return;
   StructureQuery q;
-  for (size_t i = 0; i < set.markers.size(); ++i) {
-    const int m = set.markers[i];
-    if (point_of_marker_[m] >= 0) {
-      q.known.push_back({static_cast<int>(i), frame_.xyz.row(point_of_marker_[m]).transpose()});
-    } else if (static_cast<int>(i) < set.own) {
-      q.missing.push_back(static_cast<int>(i));
+  const size_t k = missing.size();
+  q.known.resize(k);
+  q.need.resize(k);
+  bool anchored = false;
+  for (size_t i = 0; i < k; ++i) {
+    const auto& nbs = body_.neighbours()[static_cast<size_t>(missing[i])];
+    for (const auto& n : nbs) {
+      const int p = point_of_marker_[static_cast<size_t>(n.marker)];
+      if (p >= 0) q.known[i].push_back({frame_.xyz.row(p).transpose(), n.length, tolerance(n)});
     }
+    anchored = anchored || !q.known[i].empty();
+    q.need[i] = std::min<int>(2, static_cast<int>(nbs.size()));
   }
-  if (q.missing.empty() || q.known.empty()) return;
+  // Without a labeled marker to hang from, a match would float anywhere.
+  if (!anchored) return;
   for (Index p = 0; p < frame_.size(); ++p)
     if (marker_of_point_[static_cast<size_t>(p)] < 0) q.free_points.push_back(static_cast<int>(p));
   if (q.free_points.empty()) return;
-  q.lengths = &set.lengths;
-  q.borrowed = static_cast<int>(set.markers.size()) > set.own ? set.own : -1;
-  q.tolerance = length_tol_;
-  q.slack = params_.length_slack;
+  q.pair_length = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k));
+  q.pair_tolerance = q.pair_length;
+  for (size_t i = 0; i < k; ++i)
+    for (size_t j = 0; j < k; ++j) {
+      if (i == j) continue;
+      const double l = set.lengths(index[i], index[j]);
+      q.pair_length(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = l;
+      q.pair_tolerance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = length_tol_ + params_.length_slack * l;
+    }
   const auto found = search_structure(q, frame_.xyz);
-  for (size_t k = 0; k < q.missing.size(); ++k) {
-    if (found.point[k] < 0) continue;
-    const int m = set.markers[static_cast<size_t>(q.missing[k])];
-    point_of_marker_[m] = found.point[k];
-    marker_of_point_[static_cast<size_t>(found.point[k])] = m;
-    conf_[m] = static_cast<float>(0.6 * found.quality[k]);
+  for (size_t i = 0; i < k; ++i) {
+    if (found.point[i] < 0) continue;
+    point_of_marker_[static_cast<size_t>(missing[i])] = found.point[i];
+    marker_of_point_[static_cast<size_t>(found.point[i])] = missing[i];
+    conf_[static_cast<size_t>(missing[i])] = static_cast<float>(0.6 * found.quality[i]);
   }
 }
 

@@ -23,6 +23,13 @@ struct FitSet {
   Eigen::MatrixXd lengths;   // pairwise reference distances of `markers`
 };
 
+// A reference distance from one marker to another that moves with it.
+struct Neighbour {
+  int marker;
+  double length;
+  bool across_joint;  // one of the two is a parent segment's marker: looser
+};
+
 class BodyModel {
  public:
   explicit BodyModel(const SkeletonModel& model);
@@ -32,6 +39,13 @@ class BodyModel {
   const std::vector<FitSet>& fit_sets() const { return fit_sets_; }  // parent-first order
   // Index into fit_sets() of each marker's own segment (-1 when it has none).
   const std::vector<int>& fit_set_of_marker() const { return fit_set_of_marker_; }
+  // Per marker: every marker sharing a fit set with it, with the reference
+  // distance (the constraints that re-find a hidden marker).
+  const std::vector<std::vector<Neighbour>>& neighbours() const { return neighbours_; }
+  // Markers of the root segments and their children (pelvis, thighs, torso
+  // in a full-body set): the part whose pose varies least between standing,
+  // walking and running, used to find the body's heading.
+  const std::vector<int>& trunk_markers() const { return trunk_; }
   // Unit vector of the template's longest principal axis: its vertical for
   // any standing or moving body. The sign is arbitrary (initialisation tries both).
   const Eigen::Vector3d& long_axis() const { return long_axis_; }
@@ -52,9 +66,13 @@ class BodyModel {
   void scale_shapes(double s);
 
  private:
+  void build_neighbours();
+
   Eigen::MatrixX3d rest_;
   std::vector<FitSet> fit_sets_;
   std::vector<int> fit_set_of_marker_;
+  std::vector<int> trunk_;
+  std::vector<std::vector<Neighbour>> neighbours_;
   Eigen::Vector3d long_axis_ = Eigen::Vector3d::UnitZ();
   double height_ = 1.0;
   double spacing_ = 0.05;

@@ -61,6 +61,10 @@ class Tracker {
   void stage_rigid_fill(size_t set_index);
   void stage_structure(size_t set_index);
   void maybe_reinitialise();
+  // Allowed error of a reference distance.
+  double tolerance(const Neighbour& n) const;
+  // Whether a point for `marker` keeps its distances to the labeled markers of its own segment.
+  bool distances_agree(int marker, Index row) const;
   // Solves the gated matches in edges_ for `rows`, component by component.
   void assign_components(const std::vector<int>& rows, int stage);
   void commit(Index t, const SweepOutput& out);
