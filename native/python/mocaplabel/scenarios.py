@@ -1,0 +1,314 @@
+"""Test scenarios: perturb a labeled truth, then strip its labels into a raw take.
+
+A *truth* is a (frames, markers, 3) float array in metres with NaN where a
+marker is not seen, columns in marker-set order: a synthetic take's
+``truth`` or ``truth_from_capture`` of a lab-labeled capture. Every
+perturbation returns a new float32 array and leaves its input alone, so they
+compose::
+
+    rng = np.random.default_rng(7)
+    t = random_gaps(add_noise(truth, 0.002, rng), 0.05, rng=rng)
+    t = remove_markers(t, segment_markers(markerset, ["upperarm_l", "forearm_l", "hand_l"]), 300, 240)
+    raw = make_raw(t, rng, ghosts=make_ghosts(t, 3, rng))
+
+``make_raw`` gives what an optical system delivers before labeling: each
+frame's points in shuffled slots, each continuous run of a marker a fragment
+with its own id, plus the hidden truth label of every point for scoring.
+Randomness always comes from ``rng`` (a numpy Generator, or a seed).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._core import MarkerSet
+from .capture import Capture
+
+_UP = {"X": 0, "Y": 1, "Z": 2}
+
+
+def _generator(rng) -> np.random.Generator:
+    return rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
+
+
+def _truth(truth) -> np.ndarray:
+    out = np.array(truth, dtype=np.float32)          # always a copy
+    if out.ndim != 3 or out.shape[2] != 3:
+        raise ValueError(f"truth must have shape (frames, markers, 3), not {out.shape}")
+    return out
+
+
+def _present(truth: np.ndarray) -> np.ndarray:
+    return np.isfinite(truth).all(axis=2)
+
+
+def truth_from_capture(capture: Capture, markerset: MarkerSet) -> np.ndarray:
+    """(frames, markers, 3) float32 of a labeled capture's columns in marker-set order.
+
+    A sample with any non-finite coordinate becomes all NaN. ValueError names
+    the markers the capture has no column for.
+    """
+    columns, missing = [], []
+    for name in markerset.marker_names:
+        try:
+            columns.append(capture.column(name))
+        except KeyError:
+            missing.append(name)
+    if missing:
+        raise ValueError(f"the capture has no trajectory for: {', '.join(missing)}")
+    truth = capture.points[:, columns, :].astype(np.float32)
+    truth[~_present(truth)] = np.nan
+    return truth
+
+
+def segment_markers(markerset: MarkerSet, segment_names) -> list[int]:
+    """Indices of the markers sitting on any of the named segments (ValueError for unknown ones)."""
+    known = list(markerset.segment_names)
+    unknown = [s for s in segment_names if s not in known]
+    if unknown:
+        raise ValueError(f"unknown segment(s) {', '.join(unknown)} (known: {', '.join(known)})")
+    wanted = {known.index(s) for s in segment_names}
+    return [i for i, seg in enumerate(markerset.marker_segments) if seg in wanted]
+
+
+def random_gaps(truth, share: float = 0.05, min_len: int = 1, max_len: int = 10, rng=None) -> np.ndarray:
+    """Removes gaps (runs of frames of one marker) until ``share`` of the seen samples are gone.
+
+    Gap lengths are uniform in [min_len, max_len] frames, at uniform random
+    markers and start frames; gaps may overlap or touch earlier gaps, and only
+    newly removed samples count, so the removed share equals ``share`` up to
+    the last gap (which is cut to hit the target exactly).
+    """
+    if not 0.0 <= share < 1.0:
+        raise ValueError("share must be in [0, 1)")
+    if not 1 <= min_len <= max_len:
+        raise ValueError("need 1 <= min_len <= max_len")
+    out = _truth(truth)
+    rng = _generator(rng)
+    present = _present(out)
+    frames, markers = present.shape
+    target = int(round(share * present.sum()))
+    removed = 0
+    mean_len = 0.5 * (min_len + max_len)
+    while removed < target:
+        batch = max(1, int((target - removed) / mean_len))
+        ms = rng.integers(0, markers, batch)
+        starts = rng.integers(0, frames, batch)
+        lengths = rng.integers(min_len, max_len + 1, batch)
+        for m, f0, n in zip(ms, starts, lengths):
+            run = present[f0:f0 + n, m]
+            seen = np.flatnonzero(run)
+            if seen.size > target - removed:                  # the last gap: stop at the target
+                run = run[: seen[target - removed - 1] + 1]
+                seen = np.flatnonzero(run)
+            present[f0:f0 + run.size, m] = False
+            removed += seen.size
+            if removed >= target:
+                break
+    out[~present] = np.nan
+    return out
+
+
+def remove_markers(truth, marker_indices, start_frame: int, n_frames: int) -> np.ndarray:
+    """Hides the given markers in frames [start_frame, start_frame + n_frames) (clipped to the take)."""
+    out = _truth(truth)
+    idx = np.asarray(list(marker_indices), dtype=np.int64)
+    if idx.size and (idx.min() < 0 or idx.max() >= out.shape[1]):
+        raise ValueError(f"marker index out of range for {out.shape[1]} markers")
+    if start_frame < 0 or n_frames < 0:
+        raise ValueError("start_frame and n_frames must not be negative")
+    out[start_frame:start_frame + n_frames, idx] = np.nan
+    return out
+
+
+def add_noise(truth, sigma_m: float = 0.002, rng=None) -> np.ndarray:
+    """Adds isotropic Gaussian noise (standard deviation ``sigma_m`` metres per axis) to seen samples."""
+    if sigma_m < 0:
+        raise ValueError("sigma_m must not be negative")
+    out = _truth(truth)
+    out += _generator(rng).normal(0.0, sigma_m, out.shape).astype(np.float32)   # NaN stays NaN
+    return out
+
+
+def rotate_about_up(truth, degrees: float, up_axis: str = "Z") -> np.ndarray:
+    """Rotates the take about the vertical line through its centroid (mean of all seen samples).
+
+    Positive angles turn counter-clockwise seen from above (right-handed about
+    the up axis).
+    """
+    if up_axis not in _UP:
+        raise ValueError(f"up_axis must be one of {', '.join(_UP)}")
+    out = _truth(truth)
+    present = _present(out)
+    if not present.any():
+        return out
+    up = _UP[up_axis]
+    a, b = (up + 1) % 3, (up + 2) % 3                  # (a, b, up) is a right-handed triple
+    centre = out[present].astype(np.float64).mean(axis=0)
+    c, s = np.cos(np.radians(degrees)), np.sin(np.radians(degrees))
+    da, db = out[..., a] - centre[a], out[..., b] - centre[b]
+    out[..., a] = centre[a] + c * da - s * db
+    out[..., b] = centre[b] + s * da + c * db
+    return out
+
+
+def make_ghosts(truth, n_per_frame: float = 3.0, rng=None, near: float = 0.3,
+                min_len: int = 2, max_len: int = 8, min_dist: float = 0.02) -> np.ndarray:
+    """Ghost trajectories near the body: (frames, lanes, 3) float32, NaN where no ghost.
+
+    Like stray reflections, ghosts come as short fragments of min_len..max_len
+    frames. Each starts beside a marker seen at its first frame, at a random
+    direction and a distance uniform in [min_dist, near] metres, and then
+    either stays put (half of them: a reflection off the set) or rides along
+    with that marker (the other half: a reflection off the suit); a riding
+    ghost ends early where its marker is not seen. On average about
+    ``n_per_frame`` ghosts are visible per frame. Lanes are only storage: a
+    lane holds many ghosts one after the other, and ``make_raw`` gives each
+    run its own fragment id.
+    """
+    if n_per_frame < 0 or not 0 < min_dist <= near:
+        raise ValueError("need n_per_frame >= 0 and 0 < min_dist <= near")
+    if not 1 <= min_len <= max_len:
+        raise ValueError("need 1 <= min_len <= max_len")
+    truth = np.asarray(truth, dtype=np.float32)
+    rng = _generator(rng)
+    frames = truth.shape[0]
+    present = _present(truth)
+    # Ghost and pause lengths are drawn alike, so a lane is busy half the time.
+    lanes = int(np.ceil(2 * n_per_frame))
+    ghosts = np.full((frames, lanes, 3), np.nan, dtype=np.float32)
+    if lanes == 0 or not present.any():
+        return ghosts
+    duty = n_per_frame / lanes * 2.0                 # < 1 when n_per_frame is fractional
+    for lane in range(lanes):
+        f = int(rng.integers(0, max_len + 1))
+        while f < frames:
+            n = int(rng.integers(min_len, max_len + 1))
+            seen = np.flatnonzero(present[f])
+            if seen.size and rng.random() < duty:
+                m = int(rng.choice(seen))
+                direction = rng.normal(size=3)
+                direction /= np.linalg.norm(direction)
+                shift = direction * rng.uniform(min_dist, near)
+                span = slice(f, min(f + n, frames))
+                if rng.random() < 0.5:
+                    ghosts[span, lane] = truth[f, m] + shift
+                else:
+                    track = truth[span, m] + shift
+                    ends = np.flatnonzero(~np.isfinite(track).all(axis=1))
+                    if ends.size:
+                        track[ends[0]:] = np.nan
+                    ghosts[span, lane] = track
+            f += n + int(rng.integers(min_len, max_len + 1))
+    return ghosts
+
+
+@dataclass
+class RawTake:
+    """An unlabeled take in the padded form the labelers take.
+
+    points: (frames, slots, 3) float32 metres, NaN for empty slots; a frame's
+        points sit in the first slots in random order.
+    fragments: (frames, slots) int32 fragment id of each point, -1 for empty
+        slots. A fragment is one continuous run of one marker or ghost; ids are
+        0..n_fragments-1 numbered by first frame (ties in random order), as raw
+        systems number new trajectories.
+    truth_labels: (frames, slots) int32 marker index of each point, -1 for
+        ghosts and empty slots.
+    fragment_truth: (n_fragments,) int32 marker index of each fragment, -1 for ghosts.
+    """
+
+    points: np.ndarray
+    fragments: np.ndarray
+    truth_labels: np.ndarray
+    fragment_truth: np.ndarray
+
+    @property
+    def frames(self) -> int:
+        return self.points.shape[0]
+
+    @property
+    def slots(self) -> int:
+        return self.points.shape[1]
+
+    @property
+    def n_fragments(self) -> int:
+        return int(self.fragment_truth.size)
+
+    def as_capture(self, rate: float, up_axis: str = "Z", names: str = "*{}", rng=None) -> Capture:
+        """One column per fragment, missing outside it, columns in random order.
+
+        names: format of column k's name (``"*{}"`` gives ``*0, *1, ...``,
+        ``"Unlabeled {}"`` the Qualisys/Motive style). ``meta`` carries
+        ``fragment_ids`` and ``truth_markers`` (marker index or -1) per column.
+        Memory is frames * n_fragments * 12 bytes: fine for tests, but for long
+        takes with many fragments use the padded form.
+        """
+        order = _generator(rng).permutation(self.n_fragments)       # column k holds fragment order[k]
+        column_of = np.empty(self.n_fragments, dtype=np.int64)
+        column_of[order] = np.arange(self.n_fragments)
+        points = np.full((self.frames, self.n_fragments, 3), np.nan, dtype=np.float32)
+        f, slot = np.nonzero(self.fragments >= 0)
+        points[f, column_of[self.fragments[f, slot]]] = self.points[f, slot]
+        meta = {"source": "scenarios.make_raw", "fragment_ids": order.tolist(),
+                "truth_markers": self.fragment_truth[order].tolist()}
+        return Capture(points, [names.format(k) for k in range(self.n_fragments)], rate,
+                       up_axis=up_axis, meta=meta)
+
+
+def make_raw(truth, rng=None, ghosts=None) -> RawTake:
+    """Strips the labels off a truth (and optional ghosts) into a shuffled padded take.
+
+    ghosts: None, an (frames, lanes, 3) array from ``make_ghosts``, or a number
+        n_per_frame to make ghosts with ``make_ghosts``'s defaults.
+    """
+    truth = np.asarray(truth, dtype=np.float32)
+    if truth.ndim != 3 or truth.shape[2] != 3:
+        raise ValueError(f"truth must have shape (frames, markers, 3), not {truth.shape}")
+    rng = _generator(rng)
+    markers = truth.shape[1]
+    if ghosts is not None and np.ndim(ghosts) == 0:
+        ghosts = make_ghosts(truth, float(ghosts), rng)
+    tracks = truth
+    if ghosts is not None:
+        ghosts = np.asarray(ghosts, dtype=np.float32)
+        if ghosts.ndim != 3 or ghosts.shape[0] != truth.shape[0] or ghosts.shape[2] != 3:
+            raise ValueError(f"ghosts must have shape ({truth.shape[0]}, lanes, 3), not {ghosts.shape}")
+        tracks = np.concatenate([truth, ghosts], axis=1)
+    frames, columns = tracks.shape[:2]
+    present = _present(tracks)
+
+    # Runs: a run starts where a column is seen and was not seen the frame before.
+    starts = present.copy()
+    starts[1:] &= ~present[:-1]
+    start_f, start_c = np.nonzero(starts)                           # ordered by frame, then column
+    n_runs = start_f.size
+    # Ids by first frame, ties broken at random so ids say nothing of the column.
+    run_id = np.empty(n_runs, dtype=np.int32)
+    run_id[np.lexsort((rng.random(n_runs), start_f))] = np.arange(n_runs, dtype=np.int32)
+    # Each sample's run is the latest start at or before it in its column; runs
+    # are numbered frame-major, so within a column that is the running maximum.
+    run_at = np.full((frames, columns), -1, dtype=np.int64)
+    run_at[start_f, start_c] = np.arange(n_runs)
+    run_at = np.maximum.accumulate(run_at, axis=0)
+    f, c = np.nonzero(present)
+    sample_frag = run_id[run_at[f, c]]
+    sample_truth = np.where(c < markers, c, -1).astype(np.int32)
+    fragment_truth = np.full(n_runs, -1, dtype=np.int32)
+    fragment_truth[run_id] = np.where(start_c < markers, start_c, -1)
+
+    # Shuffle within each frame: sort by (frame, random key); slot = rank in frame.
+    order = np.lexsort((rng.random(f.size), f))
+    f, c, sample_frag, sample_truth = f[order], c[order], sample_frag[order], sample_truth[order]
+    counts = np.bincount(f, minlength=frames)
+    slots = int(counts.max()) if frames else 0
+    slot = np.arange(f.size) - (np.cumsum(counts) - counts)[f]
+    points = np.full((frames, slots, 3), np.nan, dtype=np.float32)
+    fragments = np.full((frames, slots), -1, dtype=np.int32)
+    labels = np.full((frames, slots), -1, dtype=np.int32)
+    points[f, slot] = tracks[f, c]
+    fragments[f, slot] = sample_frag
+    labels[f, slot] = sample_truth
+    return RawTake(points, fragments, labels, fragment_truth)

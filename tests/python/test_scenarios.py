@@ -1,0 +1,187 @@
+import numpy as np
+import pytest
+
+import mocaplabel
+from mocaplabel import scenarios, synthetic
+
+
+@pytest.fixture(scope="module")
+def take():
+    return synthetic.make_take("full", frames=300, seed=11)
+
+
+def present(a):
+    return np.isfinite(a).all(axis=2)
+
+
+def runs(mask_column):
+    """(start, stop) of each True run of a 1-D bool array."""
+    padded = np.concatenate([[False], mask_column, [False]])
+    edges = np.flatnonzero(np.diff(padded.astype(np.int8)))
+    return list(zip(edges[::2], edges[1::2]))
+
+
+def test_random_gaps_remove_the_asked_share_and_leave_the_input(take):
+    before = take.truth.copy()
+    gapped = scenarios.random_gaps(take.truth, share=0.05, min_len=2, max_len=10, rng=1)
+    np.testing.assert_array_equal(take.truth, before)
+    assert abs((~present(gapped)).mean() - 0.05) < 1.0 / gapped[..., 0].size + 1e-12
+    # Remaining samples are untouched, and gaps come in runs, not single samples.
+    np.testing.assert_array_equal(gapped[present(gapped)], take.truth[present(gapped)])
+    gaps = [b - a for m in range(gapped.shape[1]) for a, b in runs(~present(gapped)[:, m])]
+    assert np.mean(gaps) > 2.0
+
+
+def test_random_gaps_count_only_seen_samples():
+    truth = np.zeros((100, 4, 3), np.float32)
+    truth[:50] = np.nan
+    gapped = scenarios.random_gaps(truth, share=0.1, rng=0)
+    assert (~present(gapped[50:])).sum() == 20
+
+
+def test_remove_markers_exactly_in_the_window(take):
+    arm = scenarios.segment_markers(take.markerset, ["upperarm_l", "forearm_l", "hand_l"])
+    assert len(arm) == 8
+    out = scenarios.remove_markers(take.truth, arm, start_frame=100, n_frames=120)
+    gone = ~present(out)
+    assert gone[100:220, arm].all()
+    assert gone.sum() == 120 * len(arm)
+    with pytest.raises(ValueError, match="unknown segment"):
+        scenarios.segment_markers(take.markerset, ["tail"])
+
+
+def test_add_noise_has_the_asked_sigma_and_keeps_gaps(take):
+    gapped = scenarios.random_gaps(take.truth, 0.1, rng=2)
+    noisy = scenarios.add_noise(gapped, sigma_m=0.002, rng=3)
+    np.testing.assert_array_equal(present(noisy), present(gapped))
+    diff = (noisy - gapped)[present(gapped)]
+    assert abs(diff.std() - 0.002) < 1e-4 and abs(diff.mean()) < 1e-4
+
+
+@pytest.mark.parametrize("up_axis, up", [("Z", 2), ("Y", 1)])
+def test_rotate_about_up_turns_about_the_centroid_line(take, up_axis, up):
+    truth = take.truth if up_axis == "Z" else take.truth[..., [0, 2, 1]] * [1, 1, -1]
+    turned = scenarios.rotate_about_up(truth, 90.0, up_axis)
+    np.testing.assert_allclose(turned[..., up], truth[..., up])
+    np.testing.assert_allclose(turned.reshape(-1, 3).mean(axis=0), truth.reshape(-1, 3).mean(axis=0), atol=1e-4)
+    # Turning four times by 90 degrees is the identity; a quarter turn moves the take.
+    back = truth
+    for _ in range(4):
+        back = scenarios.rotate_about_up(back, 90.0, up_axis)
+    np.testing.assert_allclose(back, truth, atol=1e-4)
+    assert np.abs(turned - truth).max() > 0.5
+    # Counter-clockwise about +up: the walking direction turns from a to b.
+    a, b = (up + 1) % 3, (up + 2) % 3
+    step = truth[-1].mean(axis=0) - truth[0].mean(axis=0)
+    step_turned = turned[-1].mean(axis=0) - turned[0].mean(axis=0)
+    np.testing.assert_allclose([step_turned[a], step_turned[b]], [-step[b], step[a]], atol=1e-4)
+
+
+def test_truth_from_capture_picks_columns_by_name(take):
+    cap = take.as_capture()
+    order = np.random.default_rng(0).permutation(cap.columns)
+    shuffled = mocaplabel.Capture(cap.points[:, order], [cap.labels[i] for i in order] , cap.rate)
+    np.testing.assert_array_equal(scenarios.truth_from_capture(shuffled, take.markerset), take.truth)
+    short = mocaplabel.Capture(cap.points[:, 2:], cap.labels[2:], cap.rate)
+    with pytest.raises(ValueError, match="RFHD, LFHD"):
+        scenarios.truth_from_capture(short, take.markerset)
+
+
+def test_ghosts_are_short_and_near_the_body(take):
+    ghosts = scenarios.make_ghosts(take.truth, n_per_frame=3, rng=4, near=0.3, min_len=2, max_len=8)
+    seen = present(ghosts)
+    assert 2.4 < seen.sum(axis=1).mean() < 3.6
+    lengths = [b - a for g in range(ghosts.shape[1]) for a, b in runs(seen[:, g])]
+    # Runs in a lane never touch (a pause follows every ghost), so a run is one ghost.
+    assert max(lengths) <= 8 and min(lengths) >= 1 and np.mean(lengths) > 3
+    f, g = np.nonzero(seen)
+    nearest = np.linalg.norm(take.truth[f] - ghosts[f, g][:, None], axis=2).min(axis=1)
+    assert nearest.max() <= 0.3 + 0.25      # riding ghosts stay beside their marker; fixed ones lag a bit
+    starts = [(a, lane) for lane in range(ghosts.shape[1]) for a, _ in runs(seen[:, lane])]
+    first = np.array([np.linalg.norm(take.truth[a] - ghosts[a, lane], axis=1).min() for a, lane in starts])
+    assert first.max() <= 0.3 + 1e-6 and first.min() >= 0.0
+
+
+def test_make_raw_hides_labels_in_shuffled_slots(take):
+    rng = np.random.default_rng(5)
+    truth = scenarios.random_gaps(take.truth, 0.05, rng=rng)
+    ghosts = scenarios.make_ghosts(truth, 2, rng)
+    raw = scenarios.make_raw(truth, rng, ghosts=ghosts)
+    slots_used = present(raw.points)
+    counts = present(truth).sum(axis=1) + present(ghosts).sum(axis=1)
+    np.testing.assert_array_equal(slots_used.sum(axis=1), counts)
+    assert raw.slots == counts.max()
+    # Points fill the first slots; empty slots carry -1 everywhere.
+    assert (slots_used == (np.arange(raw.slots) < counts[:, None])).all()
+    assert (raw.fragments[~slots_used] == -1).all() and (raw.truth_labels[~slots_used] == -1).all()
+    # Every point is where the truth (or a ghost) says, and each frame holds exactly its points.
+    f, s = np.nonzero(slots_used)
+    is_marker = raw.truth_labels[f, s] >= 0
+    np.testing.assert_array_equal(raw.points[f[is_marker], s[is_marker]],
+                                  truth[f[is_marker], raw.truth_labels[f[is_marker], s[is_marker]]])
+    for frame in range(0, raw.frames, 37):
+        labels = raw.truth_labels[frame][raw.truth_labels[frame] >= 0]
+        assert sorted(labels) == list(np.flatnonzero(present(truth)[frame]))
+        ghost_pts = raw.points[frame][slots_used[frame] & (raw.truth_labels[frame] < 0)]
+        expected = ghosts[frame][present(ghosts)[frame]]
+        np.testing.assert_array_equal(np.sort(ghost_pts, axis=0), np.sort(expected, axis=0))
+    # Shuffled: slot order does not follow marker order.
+    in_order = [np.all(np.diff(raw.truth_labels[fr][raw.truth_labels[fr] >= 0]) > 0) for fr in range(raw.frames)]
+    assert np.mean(in_order) < 0.05
+
+
+def test_fragments_are_contiguous_runs_with_unique_ids(take):
+    rng = np.random.default_rng(6)
+    truth = scenarios.random_gaps(take.truth, 0.05, rng=rng)
+    raw = scenarios.make_raw(truth, rng, ghosts=1.5)
+    expected_runs = sum(len(runs(present(truth)[:, m])) for m in range(truth.shape[1]))
+    assert (raw.fragment_truth >= 0).sum() == expected_runs
+    ids = raw.fragments[raw.fragments >= 0]
+    assert set(np.unique(ids)) == set(range(raw.n_fragments))
+    first_frames = []
+    for frag in range(raw.n_fragments):
+        f, s = np.nonzero(raw.fragments == frag)
+        assert np.array_equal(f, np.arange(f[0], f[0] + f.size))           # contiguous, one point a frame
+        assert (raw.truth_labels[f, s] == raw.fragment_truth[frag]).all()   # one marker (or ghost) per run
+        first_frames.append(f[0])
+        m = raw.fragment_truth[frag]
+        if m >= 0:           # a whole run: seen throughout, unseen just before and after
+            assert present(truth)[f, m].all()
+            assert f[0] == 0 or not present(truth)[f[0] - 1, m]
+            assert f[-1] == raw.frames - 1 or not present(truth)[f[-1] + 1, m]
+    assert np.all(np.diff(first_frames) >= 0)                               # numbered by first frame
+
+
+def test_raw_as_capture_one_column_per_fragment(take):
+    rng = np.random.default_rng(7)
+    raw = scenarios.make_raw(scenarios.random_gaps(take.truth, 0.05, rng=rng), rng, ghosts=2)
+    cap = raw.as_capture(60.0, up_axis="Z", names="Unlabeled {}", rng=8)
+    assert cap.columns == raw.n_fragments and cap.labels[1] == "Unlabeled 1"
+    ids = np.array(cap.meta["fragment_ids"])
+    assert sorted(ids) == list(range(raw.n_fragments)) and not np.array_equal(ids, np.sort(ids))
+    np.testing.assert_array_equal(cap.meta["truth_markers"], raw.fragment_truth[ids])
+    for col in range(0, cap.columns, 7):
+        f, s = np.nonzero(raw.fragments == ids[col])
+        np.testing.assert_array_equal(np.flatnonzero(cap.present()[:, col]), f)
+        np.testing.assert_array_equal(cap.points[f, col], raw.points[f, s])
+
+
+def test_scenarios_are_seeded(take):
+    def build(seed):
+        rng = np.random.default_rng(seed)
+        t = scenarios.add_noise(scenarios.random_gaps(take.truth, 0.05, rng=rng), 0.001, rng)
+        return scenarios.make_raw(t, rng, ghosts=3)
+
+    a, b, c = build(9), build(9), build(10)
+    np.testing.assert_array_equal(a.points, b.points)
+    np.testing.assert_array_equal(a.fragments, b.fragments)
+    assert a.points.shape != c.points.shape or not np.array_equal(a.points, c.points, equal_nan=True)
+
+
+def test_bad_shapes_raise_value_error():
+    with pytest.raises(ValueError, match="frames, markers, 3"):
+        scenarios.make_raw(np.zeros((4, 3)))
+    with pytest.raises(ValueError, match="ghosts must have shape"):
+        scenarios.make_raw(np.zeros((4, 2, 3)), ghosts=np.zeros((5, 1, 3)))
+    with pytest.raises(ValueError, match="share"):
+        scenarios.random_gaps(np.zeros((4, 2, 3)), share=1.5)
