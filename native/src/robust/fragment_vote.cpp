@@ -28,15 +28,28 @@ struct Tally {
 
 void vote_fragments(Index frames, Index points, int markers, const std::int32_t* fragments, std::int32_t* labels,
                     float* confidence) {
-  std::unordered_map<std::int32_t, size_t> index;
-  std::vector<Tally> tallies;
   const Index cells = frames * points;
+  // Ids are mostly small (0..n-1 from make_raw, column numbers in files): a
+  // flat table from id to tally when they fit in one int per cell, a hash map otherwise.
+  std::int32_t max_id = -1;
+  for (Index c = 0; c < cells; ++c) max_id = std::max(max_id, fragments[c]);
+  if (max_id < 0) return;
+  const bool flat = static_cast<Index>(max_id) <= cells;
+  std::vector<std::int32_t> table(flat ? static_cast<size_t>(max_id) + 1 : 0, -1);
+  std::unordered_map<std::int32_t, std::int32_t> index;
+  std::vector<Tally> tallies;
+  auto tally_of = [&](std::int32_t id) -> size_t {
+    std::int32_t& k = flat ? table[static_cast<size_t>(id)] : index.emplace(id, -1).first->second;
+    if (k < 0) {
+      k = static_cast<std::int32_t>(tallies.size());
+      tallies.emplace_back();
+    }
+    return static_cast<size_t>(k);
+  };
   for (Index c = 0; c < cells; ++c) {
     const std::int32_t f = fragments[c];
     if (f < 0) continue;
-    auto [it, fresh] = index.emplace(f, tallies.size());
-    if (fresh) tallies.emplace_back();
-    Tally& t = tallies[it->second];
+    Tally& t = tallies[tally_of(f)];
     ++t.length;
     if (labels[c] < 0) continue;
     auto s = std::find_if(t.support.begin(), t.support.end(), [&](const auto& e) { return e.first == labels[c]; });
@@ -58,7 +71,7 @@ void vote_fragments(Index frames, Index points, int markers, const std::int32_t*
       if (lab[s] >= 0) slot_of[static_cast<size_t>(lab[s])] = s;
     for (Index s = 0; s < points; ++s) {
       if (frag[s] < 0) continue;
-      const Tally& t = tallies[index.at(frag[s])];
+      const Tally& t = tallies[tally_of(frag[s])];
       if (t.winner < 0) continue;
       const float vote = static_cast<float>(std::min(1.0, t.winner_support / static_cast<double>(t.length)));
       if (lab[s] == t.winner) {
@@ -70,7 +83,7 @@ void vote_fragments(Index frames, Index points, int markers, const std::int32_t*
       if (holder >= 0) {
         // Another point has the label: it keeps it if its own fragment agrees.
         const std::int32_t hf = frag[holder];
-        if (hf < 0 || tallies[index.at(hf)].winner == t.winner) continue;
+        if (hf < 0 || tallies[tally_of(hf)].winner == t.winner) continue;
         lab[holder] = -1;
         con[holder] = 0.0f;
       }

@@ -80,6 +80,9 @@ void Tracker::step(Index t, int dir, const SweepOutput& out) {
     for (Index i = 0; i < n; ++i)
       point_fragment_[static_cast<size_t>(i)] = fragments_[t * take_.points + frame_.slots[static_cast<size_t>(i)]];
 
+  point_link_.assign(static_cast<size_t>(n), -1);
+  if (fragments_ && !prev_fragments_.empty())
+    for (Index i = 0; i < n; ++i) point_link_[static_cast<size_t>(i)] = linked_marker(i);
   stage_predicted(t, dir);
   const auto& sets = body_.fit_sets();
   for (size_t f = 0; f < sets.size(); ++f) {
@@ -106,7 +109,7 @@ void Tracker::stage_predicted(Index t, int dir) {
       double d2 = (frame_.xyz.row(i).transpose() - predicted_[m]).squaredNorm() / g2;
       // A point continuing the fragment this marker had is likely the same
       // marker: its gate is doubled and its cost then quartered.
-      if (fragments_ && linked_marker(i) == m) d2 *= 1.0 / 16.0;
+      if (point_link_[static_cast<size_t>(i)] == m) d2 *= 1.0 / 16.0;
       if (d2 < 1.0) edges_.push_back({m, static_cast<int>(i), d2});
     }
   }

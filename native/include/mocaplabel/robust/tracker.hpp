@@ -86,6 +86,7 @@ class Tracker {
   std::vector<Eigen::Vector3d> estimate_;  // per marker: where it is thought to be
   std::vector<char> estimated_;            // estimate_ set by a prediction this frame
   std::vector<std::int32_t> point_fragment_;
+  std::vector<int> point_link_;  // per point: marker its fragment had in the previous frame, or -1
   std::vector<std::pair<std::int32_t, int>> prev_fragments_;  // (fragment, marker), sorted
   // scratch of the gated assignment
   struct Edge {
