@@ -1,0 +1,153 @@
+"""The robust labeler on small synthetic takes: the main cases it must keep handling."""
+
+import numpy as np
+import pytest
+
+from mocaplabel import Cancelled, _core, labeling, scenarios, scoring, synthetic
+
+ARM_L = ["upperarm_l", "forearm_l", "hand_l"]
+
+
+def label(model, raw, fragments=True, **params):
+    p = _core.RobustParams()
+    for k, v in params.items():
+        setattr(p, k, v)
+    return _core.robust_label(model, raw.points, raw.fragments if fragments else None, p, up_axis=2)
+
+
+def score_of(lab, raw, frames=slice(None)):
+    present = np.isfinite(raw.points).all(axis=2)
+    return scoring.score_window(lab.labels, raw.truth_labels, frames, present, lab.markers)
+
+
+@pytest.fixture(scope="module")
+def walk():
+    return synthetic.make_take("full", frames=240, seed=3)
+
+
+def test_clean_take_is_all_right(walk):
+    raw = scenarios.make_raw(walk.truth, np.random.default_rng(0))
+    for fragments in (True, False):
+        lab = label(walk.model, raw, fragments)
+        s = score_of(lab, raw)
+        assert s.marker_accuracy == 1.0, s.summary()
+        assert s.frame_accuracy == 1.0
+
+
+def test_start_anywhere_any_heading_no_tpose():
+    take = synthetic.make_take("full", frames=200, seed=5, tpose_frames=0, yaw=137.0, offset=(2.5, -3.0, 0.0))
+    template = synthetic.skeleton_model("full")  # at the origin, facing +Y
+    raw = scenarios.make_raw(take.truth, np.random.default_rng(1))
+    s = score_of(label(template, raw, fragments=False), raw)
+    assert s.marker_accuracy >= 0.995, s.summary()
+
+
+@pytest.mark.parametrize("template_scale", [0.85, 1.15])
+def test_template_of_another_size(template_scale):
+    take = synthetic.make_take("full", frames=200, seed=7, yaw=-60.0)
+    raw = scenarios.make_raw(take.truth, np.random.default_rng(2))
+    s = score_of(label(synthetic.skeleton_model("full", scale=template_scale), raw), raw)
+    assert s.marker_accuracy >= 0.99, s.summary()
+
+
+@pytest.mark.parametrize("fragments", [True, False])
+def test_arm_gone_two_seconds_comes_back_labeled(walk, fragments):
+    arm = scenarios.segment_markers(walk.markerset, ARM_L)
+    gone, frames = 70, int(2 * walk.rate)
+    truth = scenarios.remove_markers(walk.truth, arm, gone, frames)
+    raw = scenarios.make_raw(truth, np.random.default_rng(3))
+    lab = label(walk.model, raw, fragments)
+    back = slice(gone + frames + 4, None)
+    after = score_of(lab, raw, back)
+    assert after.marker_accuracy >= 0.99, after.summary()
+    assert np.all(after.per_marker[arm] >= 0.99), after.per_marker[arm]
+    assert score_of(lab, raw).wrong_labels == 0
+
+
+def test_ghosts_stay_unlabeled(walk):
+    rng = np.random.default_rng(4)
+    raw = scenarios.make_raw(walk.truth, rng, ghosts=scenarios.make_ghosts(walk.truth, 3, rng))
+    s = score_of(label(walk.model, raw), raw)
+    assert s.ghost_points > 0
+    assert s.ghost_labeled_share <= 0.01, s.summary()
+    assert s.marker_accuracy >= 0.995, s.summary()
+
+
+def test_gaps_and_noise(walk):
+    rng = np.random.default_rng(5)
+    truth = scenarios.random_gaps(scenarios.add_noise(walk.truth, 0.002, rng), 0.05, rng=rng)
+    raw = scenarios.make_raw(truth, rng)
+    s = score_of(label(walk.model, raw), raw)
+    assert s.marker_accuracy >= 0.995, s.summary()
+
+
+def test_a_fragment_keeps_one_label(walk):
+    rng = np.random.default_rng(6)
+    raw = scenarios.make_raw(scenarios.random_gaps(walk.truth, 0.05, rng=rng), rng)
+    lab = label(walk.model, raw)
+    ok = lab.labels >= 0
+    frag, lbl = raw.fragments[ok], lab.labels[ok]
+    order = np.lexsort((lbl, frag))
+    frag, lbl = frag[order], lbl[order]
+    changes = (frag[1:] == frag[:-1]) & (lbl[1:] != lbl[:-1])
+    assert not changes.any(), f"{int(changes.sum())} fragments carry more than one label"
+
+
+def test_confidence_and_positions(walk):
+    raw = scenarios.make_raw(walk.truth[:60], np.random.default_rng(7))
+    lab = label(walk.model, raw)
+    assert lab.positions.shape == (0, walk.model.marker_set.marker_count, 3)
+    conf = lab.confidence
+    assert conf.min() >= 0.0 and conf.max() <= 1.0
+    assert np.all(conf[lab.labels < 0] == 0.0)
+    assert np.all(conf[lab.labels >= 0] > 0.0)
+    kept = label(walk.model, raw, keep_positions=True)
+    assert kept.positions.shape == (60, walk.model.marker_set.marker_count, 3)
+    # A labeled point's marker sits exactly on it.
+    f, s = np.nonzero(kept.labels >= 0)
+    np.testing.assert_allclose(kept.positions[f, kept.labels[f, s]], raw.points[f, s])
+
+
+def test_label_points_defaults_to_robust(walk):
+    raw = scenarios.make_raw(walk.truth[:90], np.random.default_rng(8))
+    assert labeling.DEFAULT_METHOD == "robust"
+    lab = labeling.label_points(walk.model, raw.points, fragments=raw.fragments, up_axis="Z",
+                                params={"track_gate": "0.05"})
+    assert score_of(lab, raw).marker_accuracy == 1.0
+
+
+def test_progress_reports_and_cancels(walk):
+    raw = scenarios.make_raw(walk.truth[:120], np.random.default_rng(9))
+    calls = []
+    label_with = lambda cb: _core.robust_label(walk.model, raw.points, raw.fragments, _core.RobustParams(),
+                                               up_axis=2, progress=cb)
+    label_with(lambda done, total: calls.append((done, total)))
+    assert calls and calls[-1][0] == calls[-1][1]
+    assert all(b >= a for (a, _), (b, _) in zip(calls, calls[1:]))
+    with pytest.raises(Cancelled):
+        label_with(lambda done, total: done < total // 3)
+
+
+def test_bad_inputs_raise_value_error(walk):
+    model, p = walk.model, _core.RobustParams()
+    pts = np.zeros((4, 5, 3), np.float32)
+    with pytest.raises(ValueError, match="points"):
+        _core.robust_label(model, np.zeros((4, 5, 2), np.float32), None, p)
+    with pytest.raises(ValueError, match="fragments"):
+        _core.robust_label(model, pts, np.zeros((4, 6), np.int32), p)
+    with pytest.raises(ValueError, match="up_axis"):
+        _core.robust_label(model, pts, None, p, up_axis=3)
+    bad = _core.RobustParams()
+    bad.track_gate = -1.0
+    with pytest.raises(ValueError, match="track_gate"):
+        _core.robust_label(model, pts, None, bad)
+    with pytest.raises(ValueError, match="unknown parameter"):
+        labeling.make_params("robust", {"no_such_knob": 1})
+
+
+def test_empty_and_tiny_takes(walk):
+    model, p = walk.model, _core.RobustParams()
+    empty = _core.robust_label(model, np.zeros((0, 4, 3), np.float32), None, p)
+    assert empty.labels.shape == (0, 4)
+    nothing = _core.robust_label(model, np.full((5, 3, 3), np.nan, np.float32), None, p)
+    assert (nothing.labels == -1).all()
