@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "mocaplabel/robust/assignment.hpp"
 #include "mocaplabel/robust/initialisation.hpp"
@@ -40,6 +41,13 @@ Tracker::Tracker(const BodyModel& body, const BodyModel& templ, const PointFrame
   estimate_.assign(m, Eigen::Vector3d::Zero());
   estimated_.assign(m, 0);
   predicted_.assign(m, Eigen::Vector3d::Zero());
+  const auto& sets = body.fit_sets();
+  children_.resize(sets.size());
+  for (size_t c = 0; c < sets.size(); ++c) {
+    if (static_cast<int>(sets[c].markers.size()) == sets[c].own) continue;
+    const int parent = body.fit_set_of_marker()[static_cast<size_t>(sets[c].markers.back())];
+    if (parent >= 0) children_[static_cast<size_t>(parent)].push_back(c);
+  }
 }
 
 int Tracker::linked_marker(Index row) const {
@@ -85,6 +93,7 @@ void Tracker::step(Index t, int dir, const SweepOutput& out) {
     for (Index i = 0; i < n; ++i) point_link_[static_cast<size_t>(i)] = linked_marker(i);
   stage_predicted(t, dir);
   const auto& sets = body_.fit_sets();
+  for (size_t f = 0; f < sets.size(); ++f) verify_segment(f, t, dir);
   for (size_t f = 0; f < sets.size(); ++f) {
     stage_rigid_fill(f);
     stage_structure(f);
@@ -223,6 +232,61 @@ void Tracker::stage_rigid_fill(size_t set_index) {
   }
 }
 
+void Tracker::verify_segment(size_t set_index, Index t, int dir) {
+  const FitSet& set = body_.fit_sets()[set_index];
+  // Only where labels may have slid along the segment: a marker of it hidden
+  // now or just before. Elsewhere every marker simply followed its track.
+  std::vector<int> rows;
+  bool doubtful = false;
+  for (int i = 0; i < set.own; ++i) {
+    const int m = set.markers[static_cast<size_t>(i)];
+    if (point_of_marker_[static_cast<size_t>(m)] >= 0) rows.push_back(i);
+    else doubtful = true;
+    if (state_[static_cast<size_t>(m)].last_seen != t - dir) doubtful = true;
+  }
+  if (!doubtful || rows.size() < 3) return;
+  const double limit = 1.5 * length_tol_;
+  auto residuals = [&](const std::vector<int>& use, std::vector<double>& out) {
+    Eigen::MatrixX3d src(static_cast<Eigen::Index>(use.size()), 3), dst(src.rows(), 3);
+    for (size_t k = 0; k < use.size(); ++k) {
+      src.row(static_cast<Eigen::Index>(k)) = set.shape.row(use[k]);
+      dst.row(static_cast<Eigen::Index>(k)) = frame_.xyz.row(point_of_marker_[static_cast<size_t>(set.markers[static_cast<size_t>(use[k])])]);
+    }
+    const RigidTransform pose = fit_rigid(src, dst, {});
+    out.resize(rows.size());
+    double worst = 0.0;
+    for (size_t k = 0; k < rows.size(); ++k) {
+      const int m = set.markers[static_cast<size_t>(rows[k])];
+      out[k] = (pose.apply(set.shape.row(rows[k]).transpose()) - frame_.xyz.row(point_of_marker_[static_cast<size_t>(m)]).transpose()).norm();
+      worst = std::max(worst, out[k]);
+    }
+    return worst;
+  };
+  std::vector<double> res;
+  if (residuals(rows, res) <= limit) return;
+  // Some labels do not fit: find the three that fit each other best, keep
+  // the labels that agree with them, free the others for re-finding.
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<double> best_res, tmp;
+  const size_t n = rows.size();
+  for (size_t a = 0; a < n; ++a)
+    for (size_t b = a + 1; b < n; ++b)
+      for (size_t c = b + 1; c < n; ++c) {
+        residuals({rows[a], rows[b], rows[c]}, tmp);
+        double sum = 0.0;
+        for (double r : tmp) sum += std::min(r, limit);
+        if (sum < best) best = sum, best_res = tmp;
+      }
+  for (size_t k = 0; k < n; ++k) {
+    if (best_res[k] <= limit) continue;
+    const int m = set.markers[static_cast<size_t>(rows[k])];
+    const int p = point_of_marker_[static_cast<size_t>(m)];
+    point_of_marker_[static_cast<size_t>(m)] = -1;
+    marker_of_point_[static_cast<size_t>(p)] = -1;
+    conf_[static_cast<size_t>(m)] = 0.0f;
+  }
+}
+
 double Tracker::tolerance(const Neighbour& n) const {
   return length_tol_ + params_.length_slack * n.length * (n.across_joint ? 3.0 : 1.0);
 }
@@ -238,40 +302,48 @@ bool Tracker::distances_agree(int marker, Index row) const {
 }
 
 void Tracker::stage_structure(size_t set_index) {
-  const FitSet& set = body_.fit_sets()[set_index];
-  std::vector<int> missing;  // markers
-  std::vector<int> index;    // their rows in the fit set
-  for (int i = 0; i < set.own; ++i)
-    if (point_of_marker_[set.markers[static_cast<size_t>(i)]] < 0) missing.push_back(set.markers[static_cast<size_t>(i)]), index.push_back(i);
+  // The set's hidden markers together with those of the segments hanging
+  // from it: a whole limb coming back is found as one (the elbow is held by
+  // the shoulder and by the wrist markers at once).
+  std::vector<int> missing;
+  auto add_hidden = [&](const FitSet& set) {
+    for (int i = 0; i < set.own; ++i) {
+      const int m = set.markers[static_cast<size_t>(i)];
+      if (point_of_marker_[static_cast<size_t>(m)] < 0) missing.push_back(m);
+    }
+  };
+  const auto& sets = body_.fit_sets();
+  add_hidden(sets[set_index]);
   if (missing.empty()) return;
+  for (size_t c : children_[set_index]) add_hidden(sets[c]);
+  const auto& nbs = body_.neighbours();
   StructureQuery q;
   const size_t k = missing.size();
   q.known.resize(k);
   q.need.resize(k);
+  q.pair_length = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k));
+  q.pair_tolerance = q.pair_length;
   bool anchored = false;
   for (size_t i = 0; i < k; ++i) {
-    const auto& nbs = body_.neighbours()[static_cast<size_t>(missing[i])];
-    for (const auto& n : nbs) {
+    for (const auto& n : nbs[static_cast<size_t>(missing[i])]) {
       const int p = point_of_marker_[static_cast<size_t>(n.marker)];
-      if (p >= 0) q.known[i].push_back({frame_.xyz.row(p).transpose(), n.length, tolerance(n)});
+      if (p >= 0) {
+        q.known[i].push_back({frame_.xyz.row(p).transpose(), n.length, tolerance(n)});
+        continue;
+      }
+      const auto j = std::find(missing.begin(), missing.end(), n.marker) - missing.begin();
+      if (static_cast<size_t>(j) == k) continue;
+      q.pair_length(static_cast<Eigen::Index>(i), j) = n.length;
+      q.pair_tolerance(static_cast<Eigen::Index>(i), j) = tolerance(n);
     }
     anchored = anchored || !q.known[i].empty();
-    q.need[i] = std::min<int>(2, static_cast<int>(nbs.size()));
+    q.need[i] = std::min<int>(2, static_cast<int>(nbs[static_cast<size_t>(missing[i])].size()));
   }
   // Without a labeled marker to hang from, a match would float anywhere.
   if (!anchored) return;
   for (Index p = 0; p < frame_.size(); ++p)
     if (marker_of_point_[static_cast<size_t>(p)] < 0) q.free_points.push_back(static_cast<int>(p));
   if (q.free_points.empty()) return;
-  q.pair_length = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k));
-  q.pair_tolerance = q.pair_length;
-  for (size_t i = 0; i < k; ++i)
-    for (size_t j = 0; j < k; ++j) {
-      if (i == j) continue;
-      const double l = set.lengths(index[i], index[j]);
-      q.pair_length(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = l;
-      q.pair_tolerance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = length_tol_ + params_.length_slack * l;
-    }
   const auto found = search_structure(q, frame_.xyz);
   for (size_t i = 0; i < k; ++i) {
     if (found.point[i] < 0) continue;

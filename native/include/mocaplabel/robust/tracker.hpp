@@ -58,6 +58,9 @@ class Tracker {
   };
 
   void stage_predicted(Index t, int dir);
+  // Frees labels that do not fit their segment's shape (labels slid along
+  // a segment while one of its markers was hidden).
+  void verify_segment(size_t set_index, Index t, int dir);
   void stage_rigid_fill(size_t set_index);
   void stage_structure(size_t set_index);
   void maybe_reinitialise();
@@ -78,6 +81,7 @@ class Tracker {
   Eigen::Vector3d up_;
   double track_gate_, fill_gate_, length_tol_;
 
+  std::vector<std::vector<size_t>> children_;  // per fit set: sets hanging from its markers
   std::vector<MarkerState> state_;
   FramePoints frame_;
   std::vector<int> point_of_marker_;  // row in frame_ or -1
