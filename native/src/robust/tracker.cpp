@@ -17,6 +17,9 @@ int find_root(std::vector<int>& uf, int a) {
   return a;
 }
 
+// How long a hidden marker's own track still says where it will reappear.
+constexpr Index kRecentFrames = 10;
+
 // Confidence of a match at normalised cost d^2 / gate^2: a Gaussian whose
 // sigma is a third of the gate.
 float match_confidence(double cost) { return static_cast<float>(std::exp(-4.5 * cost)); }
@@ -78,6 +81,7 @@ void Tracker::seed(Index frame, const SweepOutput& out) {
 }
 
 void Tracker::step(Index t, int dir, const SweepOutput& out) {
+  t_ = t;
   gather_frame(take_, t, frame_);
   const Index n = frame_.size();
   std::fill(point_of_marker_.begin(), point_of_marker_.end(), -1);
@@ -335,6 +339,15 @@ void Tracker::stage_structure(size_t set_index) {
       if (static_cast<size_t>(j) == k) continue;
       q.pair_length(static_cast<Eigen::Index>(i), j) = n.length;
       q.pair_tolerance(static_cast<Eigen::Index>(i), j) = tolerance(n);
+    }
+    // Seen a short while ago: it must come back near where its track was
+    // heading (the gate widens with the time hidden). This tells apart
+    // markers whose distances to the rest are alike.
+    const auto& st = state_[static_cast<size_t>(missing[i])];
+    const Index hidden = st.ever ? std::abs(t_ - st.last_seen) : 0;
+    if (st.ever && hidden <= kRecentFrames) {
+      const Eigen::Vector3d heading = st.has_vel ? Eigen::Vector3d(st.pos + st.vel * static_cast<double>(hidden)) : st.pos;
+      q.known[i].push_back({heading, 0.0, track_gate_ * (1.0 + 0.5 * static_cast<double>(hidden))});
     }
     anchored = anchored || !q.known[i].empty();
     q.need[i] = std::min<int>(2, static_cast<int>(nbs[static_cast<size_t>(missing[i])].size()));

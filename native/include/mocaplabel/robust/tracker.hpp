@@ -102,6 +102,7 @@ class Tracker {
   std::vector<Eigen::Vector3d> predicted_;
   std::vector<int> uf_;
   int reinits_ = 0;
+  Index t_ = 0;  // frame being labeled
 };
 
 }  // namespace mocaplabel::robust
