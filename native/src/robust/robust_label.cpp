@@ -67,12 +67,12 @@ void write_start(const Start& start, const PointFrames& take, double gate, std::
 // (inclusive), starting from the labels already in `out` at `from`.
 void sweep(Tracker& tracker, Index from, Index to_fwd, Index to_bwd, const SweepOutput& out,
            ProgressReporter& progress, Index& done) {
-  tracker.seed(from, out);
+  tracker.seed(from, +1, out);
   for (Index t = from + 1; t <= to_fwd; ++t) {
     tracker.step(t, +1, out);
     progress.update(++done);
   }
-  tracker.seed(from, out);
+  tracker.seed(from, -1, out);
   for (Index t = from - 1; t >= to_bwd; --t) {
     tracker.step(t, -1, out);
     progress.update(++done);
@@ -144,6 +144,7 @@ Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const
     std::vector<float> conf2(out.confidence);
     SweepOutput second{labels2.data(), conf2.data(), nullptr};
     Tracker tracker(body, templ, take, fragments, params, up);
+    tracker.set_check_exchanges(params.refine_geometry);
     // Each frame is now reached from the other side: frames after the start
     // from the last frame back, frames before it from the first frame on.
     if (start.frame < take.frames - 1) sweep(tracker, take.frames - 1, take.frames - 1, start.frame + 1, second, progress, done);

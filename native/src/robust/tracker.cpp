@@ -17,6 +17,10 @@ int find_root(std::vector<int>& uf, int a) {
   return a;
 }
 
+// An exchange of two labels is undone when it cuts the segment's shape
+// residual to this share (far below what noise could do).
+constexpr double kExchangeRatio = 0.15;
+
 // How long a hidden marker's own track still says where it will reappear.
 constexpr Index kRecentFrames = 10;
 
@@ -43,6 +47,7 @@ Tracker::Tracker(const BodyModel& body, const BodyModel& templ, const PointFrame
   conf_.assign(m, 0.0f);
   estimate_.assign(m, Eigen::Vector3d::Zero());
   estimated_.assign(m, 0);
+  tracked_.assign(m, 0);
   predicted_.assign(m, Eigen::Vector3d::Zero());
   const auto& sets = body.fit_sets();
   children_.resize(sets.size());
@@ -60,7 +65,7 @@ int Tracker::linked_marker(Index row) const {
   return it != prev_fragments_.end() && it->first == f ? it->second : -1;
 }
 
-void Tracker::seed(Index frame, const SweepOutput& out) {
+void Tracker::seed(Index frame, int dir, const SweepOutput& out) {
   gather_frame(take_, frame, frame_);
   const int n_markers = body_.marker_count();
   std::fill(point_of_marker_.begin(), point_of_marker_.end(), -1);
@@ -78,6 +83,22 @@ void Tracker::seed(Index frame, const SweepOutput& out) {
   for (int m = 0; m < n_markers; ++m) state_[m] = MarkerState{};
   std::fill(estimated_.begin(), estimated_.end(), 0);
   commit(frame, out);
+  // Labels already in `out` next to the seed give the tracks their velocity,
+  // so the first step of a fast limb is predicted like any other.
+  for (Index other : {frame - dir, frame + dir}) {
+    if (other < 0 || other >= take_.frames) continue;
+    bool any = false;
+    for (Index s = 0; s < take_.points; ++s) {
+      const Index cell = other * take_.points + s;
+      const int m = out.labels[cell];
+      if (m < 0 || m >= n_markers || !take_.present(other, s) || state_[m].last_seen != frame) continue;
+      const Eigen::Vector3d x = take_.at(other, s);
+      state_[m].vel = other == frame - dir ? Eigen::Vector3d(state_[m].pos - x) : Eigen::Vector3d(x - state_[m].pos);
+      state_[m].has_vel = true;
+      any = true;
+    }
+    if (any) break;
+  }
 }
 
 void Tracker::step(Index t, int dir, const SweepOutput& out) {
@@ -95,6 +116,7 @@ void Tracker::step(Index t, int dir, const SweepOutput& out) {
   point_link_.assign(static_cast<size_t>(n), -1);
   if (fragments_ && !prev_fragments_.empty())
     for (Index i = 0; i < n; ++i) point_link_[static_cast<size_t>(i)] = linked_marker(i);
+  std::fill(tracked_.begin(), tracked_.end(), 0);
   stage_predicted(t, dir);
   const auto& sets = body_.fit_sets();
   for (size_t f = 0; f < sets.size(); ++f) verify_segment(f, t, dir);
@@ -109,7 +131,6 @@ void Tracker::step(Index t, int dir, const SweepOutput& out) {
 void Tracker::stage_predicted(Index t, int dir) {
   edges_.clear();
   const int n_markers = body_.marker_count();
-  const double g2 = track_gate_ * track_gate_;
   std::vector<int> rows;
   for (int m = 0; m < n_markers; ++m) {
     const auto& s = state_[m];
@@ -117,16 +138,30 @@ void Tracker::stage_predicted(Index t, int dir) {
     predicted_[m] = s.has_vel ? Eigen::Vector3d(s.pos + s.vel) : s.pos;
     rows.push_back(m);
   }
+  std::vector<std::int32_t> here(point_fragment_);
+  std::sort(here.begin(), here.end());
+  const double floor_gate = 0.5 * body_.marker_spacing();
   for (int m : rows) {
+    const auto& s = state_[m];
+    // Each track's gate follows how well it has been predicted (a foot
+    // striking the ground needs more than a sternum), between half the
+    // marker spacing and the track_gate bound.
+    const double gate = s.err2 < 0.0 ? track_gate_ : std::clamp(5.0 * std::sqrt(s.err2), floor_gate, track_gate_);
+    const double g2 = gate * gate;
+    // The marker's trajectory ended: it is more likely hidden than moved
+    // onto another trajectory's point, so that costs four times more.
+    const bool ended = fragments_ && s.fragment >= 0 && !std::binary_search(here.begin(), here.end(), s.fragment);
     for (Index i = 0; i < frame_.size(); ++i) {
       double d2 = (frame_.xyz.row(i).transpose() - predicted_[m]).squaredNorm() / g2;
       // A point continuing the fragment this marker had is likely the same
       // marker: its gate is doubled and its cost then quartered.
       if (point_link_[static_cast<size_t>(i)] == m) d2 *= 1.0 / 16.0;
+      else if (ended) d2 *= 4.0;
       if (d2 < 1.0) edges_.push_back({m, static_cast<int>(i), d2});
     }
   }
   assign_components(rows, 0);
+  for (int m : rows) tracked_[static_cast<size_t>(m)] = point_of_marker_[static_cast<size_t>(m)] >= 0;
 }
 
 void Tracker::assign_components(const std::vector<int>& rows, int stage) {
@@ -267,7 +302,10 @@ void Tracker::verify_segment(size_t set_index, Index t, int dir) {
     return worst;
   };
   std::vector<double> res;
-  if (residuals(rows, res) <= limit) return;
+  if (residuals(rows, res) <= limit) {
+    if (check_exchanges_) undo_exchange(set, rows, res);
+    return;
+  }
   // Some labels do not fit: find the three that fit each other best, keep
   // the labels that agree with them, free the others for re-finding.
   double best = std::numeric_limits<double>::infinity();
@@ -289,6 +327,43 @@ void Tracker::verify_segment(size_t set_index, Index t, int dir) {
     marker_of_point_[static_cast<size_t>(p)] = -1;
     conf_[static_cast<size_t>(m)] = 0.0f;
   }
+}
+
+void Tracker::undo_exchange(const FitSet& set, const std::vector<int>& rows, const std::vector<double>& res) {
+  // Measured shapes know the subject's handedness and side lengths: two
+  // labels the wrong way round fit far worse than exchanged. A residual at
+  // noise level leaves nothing to decide.
+  double now = 0.0;
+  for (double r : res) now += r * r;
+  if (now < 0.01 * length_tol_ * length_tol_) return;
+  Eigen::MatrixX3d src(static_cast<Eigen::Index>(rows.size()), 3), dst(src.rows(), 3);
+  for (size_t k = 0; k < rows.size(); ++k) {
+    src.row(static_cast<Eigen::Index>(k)) = set.shape.row(rows[k]);
+    dst.row(static_cast<Eigen::Index>(k)) = frame_.xyz.row(point_of_marker_[static_cast<size_t>(set.markers[static_cast<size_t>(rows[k])])]);
+  }
+  auto fit = [&](const Eigen::MatrixX3d& d) {
+    const RigidTransform t = fit_rigid(src, d, {});
+    double r = 0.0;
+    for (Eigen::Index k = 0; k < src.rows(); ++k) r += (t.apply(src.row(k).transpose()) - d.row(k).transpose()).squaredNorm();
+    return r;
+  };
+  double best = kExchangeRatio * now;
+  int ba = -1, bb = -1;
+  for (Eigen::Index a = 0; a < dst.rows(); ++a)
+    for (Eigen::Index b = a + 1; b < dst.rows(); ++b) {
+      dst.row(a).swap(dst.row(b));
+      const double r = fit(dst);
+      dst.row(a).swap(dst.row(b));
+      if (r < best) best = r, ba = static_cast<int>(a), bb = static_cast<int>(b);
+    }
+  if (ba < 0) return;
+  const int ma = set.markers[static_cast<size_t>(rows[static_cast<size_t>(ba)])];
+  const int mb = set.markers[static_cast<size_t>(rows[static_cast<size_t>(bb)])];
+  std::swap(point_of_marker_[static_cast<size_t>(ma)], point_of_marker_[static_cast<size_t>(mb)]);
+  marker_of_point_[static_cast<size_t>(point_of_marker_[static_cast<size_t>(ma)])] = ma;
+  marker_of_point_[static_cast<size_t>(point_of_marker_[static_cast<size_t>(mb)])] = mb;
+  // The tracks were following the wrong points: restart their velocities.
+  state_[static_cast<size_t>(ma)].has_vel = state_[static_cast<size_t>(mb)].has_vel = false;
 }
 
 double Tracker::tolerance(const Neighbour& n) const {
@@ -397,6 +472,11 @@ void Tracker::commit(Index t, const SweepOutput& out) {
       continue;
     }
     const Eigen::Vector3d x = frame_.xyz.row(p).transpose();
+    if (tracked_[static_cast<size_t>(m)]) {
+      const double e2 = (x - predicted_[static_cast<size_t>(m)]).squaredNorm();
+      s.err2 = s.err2 < 0.0 ? e2 : 0.8 * s.err2 + 0.2 * e2;
+    }
+    s.fragment = point_fragment_[static_cast<size_t>(p)];
     const bool consecutive = s.ever && std::abs(s.last_seen - t) == 1;
     s.has_vel = consecutive;
     if (consecutive) s.vel = x - s.pos;

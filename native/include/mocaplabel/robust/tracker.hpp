@@ -40,10 +40,16 @@ class Tracker {
           const RobustParams& params, const Eigen::Vector3d& up);
 
   // Starts from `frame` whose labels (per slot, -1 = none) and confidences
-  // are already in `out`.
-  void seed(Index frame, const SweepOutput& out);
+  // are already in `out`, to go on in direction dir; labels of the frames
+  // next to it in `out`, if any, give the starting velocities.
+  void seed(Index frame, int dir, const SweepOutput& out);
   // Labels frame t from the state left by frame t - dir (dir = +1 or -1).
   void step(Index t, int dir, const SweepOutput& out);
+
+  // With shapes measured on the subject, undo exchanged labels inside a
+  // segment as soon as its shape shows them (off while the shapes are the
+  // template's, which may be another subject's).
+  void set_check_exchanges(bool on) { check_exchanges_ = on; }
 
   // Re-initialisations done so far.
   int reinitialisations() const { return reinits_; }
@@ -55,12 +61,15 @@ class Tracker {
     Index last_seen = -1;
     bool has_vel = false;
     bool ever = false;
+    double err2 = -1.0;         // running mean squared prediction error (m^2), -1 = none yet
+    std::int32_t fragment = -1;  // fragment of the point it had when last seen
   };
 
   void stage_predicted(Index t, int dir);
   // Frees labels that do not fit their segment's shape (labels slid along
   // a segment while one of its markers was hidden).
   void verify_segment(size_t set_index, Index t, int dir);
+  void undo_exchange(const FitSet& set, const std::vector<int>& rows, const std::vector<double>& res);
   void stage_rigid_fill(size_t set_index);
   void stage_structure(size_t set_index);
   void maybe_reinitialise();
@@ -88,7 +97,8 @@ class Tracker {
   std::vector<int> marker_of_point_;  // marker or -1
   std::vector<float> conf_;           // per marker, this frame
   std::vector<Eigen::Vector3d> estimate_;  // per marker: where it is thought to be
-  std::vector<char> estimated_;            // estimate_ set by a prediction this frame
+  std::vector<char> estimated_;
+  std::vector<char> tracked_;  // matched by its own track (stage A) this frame            // estimate_ set by a prediction this frame
   std::vector<std::int32_t> point_fragment_;
   std::vector<int> point_link_;  // per point: marker its fragment had in the previous frame, or -1
   std::vector<std::pair<std::int32_t, int>> prev_fragments_;  // (fragment, marker), sorted
@@ -103,6 +113,7 @@ class Tracker {
   std::vector<int> uf_;
   int reinits_ = 0;
   Index t_ = 0;  // frame being labeled
+  bool check_exchanges_ = false;
 };
 
 }  // namespace mocaplabel::robust
