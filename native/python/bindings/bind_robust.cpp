@@ -24,6 +24,9 @@ void define_robust(py::module_& m) {
                      "height (default 0.012) ...")
       .def_readwrite("length_slack", &RobustParams::length_slack,
                      "... plus this share of the distance itself (default 0.08; three times that across a joint).")
+      .def_readwrite("confirm_frames", &RobustParams::confirm_frames,
+                     "A marker re-found from segment distances alone keeps those labels only if its track then "
+                     "lasts this many frames (default 10); shorter runs are taken as ghosts.")
       .def_readwrite("init_candidates", &RobustParams::init_candidates,
                      "Frames tried as starting points, one per equal window of the take (default 6).")
       .def_readwrite("reinit_share", &RobustParams::reinit_share,

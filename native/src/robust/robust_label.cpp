@@ -90,6 +90,7 @@ void validate(const RobustParams& p) {
   require(p.fill_gate > 0.0 && p.fill_gate < 1.0, "fill_gate must be in (0, 1) (a fraction of body height)");
   require(p.length_tolerance > 0.0 && p.length_tolerance < 1.0, "length_tolerance must be in (0, 1)");
   require(p.length_slack >= 0.0 && p.length_slack < 1.0, "length_slack must be in [0, 1)");
+  require(p.confirm_frames >= 0 && p.confirm_frames <= 100000, "confirm_frames must be in [0, 100000]");
   require(p.init_candidates >= 1 && p.init_candidates <= 1000, "init_candidates must be in [1, 1000]");
   require(p.reinit_share > 0.0 && p.reinit_share <= 1.0, "reinit_share must be in (0, 1]");
   require(p.min_confidence >= 0.0 && p.min_confidence <= 1.0, "min_confidence must be in [0, 1]");

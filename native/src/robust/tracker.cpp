@@ -48,6 +48,7 @@ Tracker::Tracker(const BodyModel& body, const BodyModel& templ, const PointFrame
   estimate_.assign(m, Eigen::Vector3d::Zero());
   estimated_.assign(m, 0);
   tracked_.assign(m, 0);
+  by_structure_.assign(m, 0);
   predicted_.assign(m, Eigen::Vector3d::Zero());
   const auto& sets = body.fit_sets();
   children_.resize(sets.size());
@@ -82,6 +83,8 @@ void Tracker::seed(Index frame, int dir, const SweepOutput& out) {
   }
   for (int m = 0; m < n_markers; ++m) state_[m] = MarkerState{};
   std::fill(estimated_.begin(), estimated_.end(), 0);
+  runs_.assign(static_cast<size_t>(n_markers), Run{});
+  std::fill(by_structure_.begin(), by_structure_.end(), 0);
   commit(frame, out);
   // Labels already in `out` next to the seed give the tracks their velocity,
   // so the first step of a fast limb is predicted like any other.
@@ -117,6 +120,7 @@ void Tracker::step(Index t, int dir, const SweepOutput& out) {
   if (fragments_ && !prev_fragments_.empty())
     for (Index i = 0; i < n; ++i) point_link_[static_cast<size_t>(i)] = linked_marker(i);
   std::fill(tracked_.begin(), tracked_.end(), 0);
+  std::fill(by_structure_.begin(), by_structure_.end(), 0);
   stage_predicted(t, dir);
   const auto& sets = body_.fit_sets();
   for (size_t f = 0; f < sets.size(); ++f) verify_segment(f, t, dir);
@@ -366,6 +370,27 @@ void Tracker::undo_exchange(const FitSet& set, const std::vector<int>& rows, con
   state_[static_cast<size_t>(ma)].has_vel = state_[static_cast<size_t>(mb)].has_vel = false;
 }
 
+void Tracker::confirm_runs(Index t, const SweepOutput& out) {
+  const Index need = params_.confirm_frames;
+  for (size_t m = 0; m < runs_.size(); ++m) {
+    Run& r = runs_[m];
+    const int p = point_of_marker_[m];
+    if (p >= 0) {
+      if (r.length == 0) r.structural = by_structure_[m] != 0;  // a run starts
+      ++r.length;
+      if (r.structural && r.length <= need) r.cells.push_back(t * take_.points + frame_.slots[static_cast<size_t>(p)]);
+      if (r.length >= need) r.cells.clear();  // confirmed
+      continue;
+    }
+    // A run found from structure alone that ended within a few frames was
+    // most likely a ghost in the right place: take its labels back.
+    if (r.structural && r.length > 0 && r.length < need)
+      for (Index c : r.cells)
+        if (out.labels[c] == static_cast<std::int32_t>(m)) out.labels[c] = -1, out.confidence[c] = 0.0f;
+    r = Run{};
+  }
+}
+
 double Tracker::tolerance(const Neighbour& n) const {
   return length_tol_ + params_.length_slack * n.length * (n.across_joint ? 3.0 : 1.0);
 }
@@ -403,6 +428,7 @@ void Tracker::stage_structure(size_t set_index) {
   q.pair_length = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k));
   q.pair_tolerance = q.pair_length;
   bool anchored = false;
+  std::vector<char> recent(k, 0);
   for (size_t i = 0; i < k; ++i) {
     for (const auto& n : nbs[static_cast<size_t>(missing[i])]) {
       const int p = point_of_marker_[static_cast<size_t>(n.marker)];
@@ -420,7 +446,8 @@ void Tracker::stage_structure(size_t set_index) {
     // markers whose distances to the rest are alike.
     const auto& st = state_[static_cast<size_t>(missing[i])];
     const Index hidden = st.ever ? std::abs(t_ - st.last_seen) : 0;
-    if (st.ever && hidden <= kRecentFrames) {
+    recent[i] = st.ever && hidden <= kRecentFrames;
+    if (recent[i]) {
       const Eigen::Vector3d heading = st.has_vel ? Eigen::Vector3d(st.pos + st.vel * static_cast<double>(hidden)) : st.pos;
       q.known[i].push_back({heading, 0.0, track_gate_ * (1.0 + 0.5 * static_cast<double>(hidden))});
     }
@@ -438,6 +465,8 @@ void Tracker::stage_structure(size_t set_index) {
     point_of_marker_[static_cast<size_t>(missing[i])] = found.point[i];
     marker_of_point_[static_cast<size_t>(found.point[i])] = missing[i];
     conf_[static_cast<size_t>(missing[i])] = static_cast<float>(0.6 * found.quality[i]);
+    // Found without its own track's word: to be confirmed by what follows.
+    by_structure_[static_cast<size_t>(missing[i])] = recent[i] ? 0 : 1;
   }
 }
 
@@ -457,6 +486,7 @@ void Tracker::maybe_reinitialise() {
     if (point_of_marker_[m] < 0) continue;
     marker_of_point_[static_cast<size_t>(point_of_marker_[m])] = m;
     conf_[m] = static_cast<float>(0.5 * (1.0 - init.cost));
+    by_structure_[static_cast<size_t>(m)] = 1;
     state_[m].has_vel = false;
   }
 }
@@ -505,6 +535,7 @@ void Tracker::commit(Index t, const SweepOutput& out) {
     out.labels[cell] = m;
     out.confidence[cell] = m >= 0 ? conf_[m] : 0.0f;
   }
+  confirm_runs(t, out);
   if (out.positions) {
     float* pos = out.positions + t * n_markers * 3;
     for (int m = 0; m < n_markers; ++m)

@@ -21,6 +21,10 @@ struct RobustParams {
   double length_tolerance = 0.012;
   // ... plus this fraction of the distance itself (soft tissue, joint play).
   double length_slack = 0.08;
+  // A marker found again from segment distances alone (no track, no rigid
+  // prediction) keeps those labels only if its track then lasts this many
+  // frames; shorter runs are ghosts that happened to fit.
+  int confirm_frames = 10;
   // Frames tried as starting points; the one whose template fit is best wins.
   int init_candidates = 6;
   // Re-initialise when fewer than this share of the markers keep a label

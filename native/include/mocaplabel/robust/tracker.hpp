@@ -80,6 +80,9 @@ class Tracker {
   // Solves the gated matches in edges_ for `rows`, component by component.
   void assign_components(const std::vector<int>& rows, int stage);
   void commit(Index t, const SweepOutput& out);
+  // Takes back the labels of runs found from structure alone that did not
+  // last params.confirm_frames frames.
+  void confirm_runs(Index t, const SweepOutput& out);
   int linked_marker(Index row) const;
 
   const BodyModel& body_;
@@ -98,7 +101,14 @@ class Tracker {
   std::vector<float> conf_;           // per marker, this frame
   std::vector<Eigen::Vector3d> estimate_;  // per marker: where it is thought to be
   std::vector<char> estimated_;
-  std::vector<char> tracked_;  // matched by its own track (stage A) this frame            // estimate_ set by a prediction this frame
+  std::vector<char> tracked_;
+  std::vector<char> by_structure_;  // labeled this frame by structure search or re-initialisation
+  struct Run {
+    Index length = 0;
+    bool structural = false;
+    std::vector<Index> cells;  // cells labeled while unconfirmed
+  };
+  std::vector<Run> runs_;  // per marker: its current run of labeled frames  // matched by its own track (stage A) this frame            // estimate_ set by a prediction this frame
   std::vector<std::int32_t> point_fragment_;
   std::vector<int> point_link_;  // per point: marker its fragment had in the previous frame, or -1
   std::vector<std::pair<std::int32_t, int>> prev_fragments_;  // (fragment, marker), sorted
