@@ -1,8 +1,177 @@
-// Placeholder until the io area lands; replaced wholesale by it.
+// File formats: C3D, TRC, PC2 and EXR point caches. Readers return a dict of
+// the capture's fields whose arrays own the C++ buffers (no copy); writers
+// take the fields of a mocaplabel.Capture. The GIL is released around all
+// file work.
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include <pybind11/stl.h>
+
 #include "bindings.hpp"
+#include "mocaplabel/io/c3d.hpp"
+#include "mocaplabel/io/exr.hpp"
+#include "mocaplabel/io/pc2.hpp"
+#include "mocaplabel/io/trc.hpp"
 
 namespace mocaplabel::bindings {
+namespace {
 
-void define_io(py::module_&) {}
+py::dict to_dict(io::Capture&& c) {
+  py::dict d;
+  const auto frames = static_cast<py::ssize_t>(c.frames), columns = static_cast<py::ssize_t>(c.columns);
+  d["points"] = to_numpy(std::move(c.xyz), {frames, columns, 3});
+  if (c.residuals.empty()) d["residuals"] = py::none();
+  else d["residuals"] = to_numpy(std::move(c.residuals), {frames, columns});
+  d["labels"] = c.labels;
+  d["descriptions"] = c.descriptions;
+  d["rate"] = c.rate;
+  d["first_frame"] = c.first_frame;
+  d["up_axis"] = std::string(1, c.up_axis);
+  d["units"] = c.units;
+  return d;
+}
+
+io::Capture from_args(const FloatArray& points, std::vector<std::string> labels, double rate, std::int64_t first_frame,
+                      const py::object& residuals, const std::string& up_axis, std::string units,
+                      std::vector<std::string> descriptions) {
+  PointFrames view = point_frames(points);
+  io::Capture c;
+  c.frames = view.frames;
+  c.columns = view.points;
+  c.xyz.assign(view.xyz, view.xyz + view.frames * view.points * 3);
+  if (!residuals.is_none()) {
+    auto r = residuals.cast<FloatArray>();
+    if (r.ndim() != 2 || r.shape(0) != points.shape(0) || r.shape(1) != points.shape(1))
+      throw InvalidArgument("residuals must have shape (frames, columns) like points");
+    c.residuals.assign(r.data(), r.data() + r.size());
+  }
+  c.labels = std::move(labels);
+  c.descriptions = std::move(descriptions);
+  c.rate = rate;
+  c.first_frame = first_frame;
+  if (up_axis != "Y" && up_axis != "Z") throw InvalidArgument("up_axis must be 'Y' or 'Z'");
+  c.up_axis = up_axis[0];
+  c.units = std::move(units);
+  io::validate(c);
+  return c;
+}
+
+template <class Reader>
+py::dict read_released(Reader&& read) {
+  io::Capture c;
+  {
+    py::gil_scoped_release release;
+    c = read();
+  }
+  return to_dict(std::move(c));
+}
+
+using Writer = void (*)(const std::string&, const io::Capture&);
+
+void def_writer(py::module_& m, const char* name, Writer write, const char* doc) {
+  m.def(
+      name,
+      [write](const std::string& path, const FloatArray& points, std::vector<std::string> labels, double rate,
+              std::int64_t first_frame, const py::object& residuals, const std::string& up_axis, std::string units,
+              std::vector<std::string> descriptions) {
+        io::Capture c = from_args(points, std::move(labels), rate, first_frame, residuals, up_axis, std::move(units),
+                                  std::move(descriptions));
+        py::gil_scoped_release release;
+        write(path, c);
+      },
+      py::arg("path"), py::arg("points"), py::arg("labels"), py::arg("rate"), py::arg("first_frame") = 1,
+      py::arg("residuals") = py::none(), py::arg("up_axis") = "Z", py::arg("units") = "mm",
+      py::arg("descriptions") = std::vector<std::string>{}, doc);
+}
+
+constexpr const char* kReturns =
+    "\n\nReturns a dict: points (frames, columns, 3) float32 metres, NaN = missing; residuals (frames, columns) "
+    "float32 (negative = missing) or None; labels, descriptions (list[str]); rate (Hz); first_frame (int); "
+    "up_axis ('Y' or 'Z', as the file gives it); units (the file's length unit). The arrays own the "
+    "reader's buffers (no copy). Raises FileFormatError naming the file when it is missing, truncated or corrupt.";
+
+constexpr const char* kWriterArgs =
+    "\n\npoints: (frames, columns, 3) float32 metres, NaN = missing; labels: one per column; rate: Hz; "
+    "first_frame: number of the first frame; residuals: None or (frames, columns) float32, negative = missing; "
+    "up_axis: 'Y' or 'Z'; units: 'mm' or 'm' for the formats that store a unit; descriptions: [] or one per column. "
+    "Points are copied once. Raises ValueError for bad shapes, FileFormatError when the file cannot be written.";
+
+}  // namespace
+
+void define_io(py::module_& m) {
+  m.def(
+      "read_c3d", [](const std::string& path) { return read_released([&] { return io::read_c3d(path); }); },
+      py::arg("path"),
+      (std::string("Reads a C3D file (Intel, DEC or MIPS; integer or float data; analog data skipped). "
+                   "Residuals are |POINT:SCALE| times the residual byte; all-zero coordinates count as missing.") +
+       kReturns)
+          .c_str());
+  m.def(
+      "read_c3d_bytes",
+      [](const py::bytes& data, const std::string& name) {
+        std::string buffer = data;  // a copy, so the GIL can go
+        return read_released([&] {
+          return io::read_c3d_bytes(reinterpret_cast<const std::uint8_t*>(buffer.data()), buffer.size(), name);
+        });
+      },
+      py::arg("data"), py::arg("name") = "<bytes>",
+      (std::string("Reads C3D from bytes; `name` stands for the file in error messages.") + kReturns).c_str());
+  m.def(
+      "read_trc", [](const std::string& path) { return read_released([&] { return io::read_trc(path); }); },
+      py::arg("path"),
+      (std::string("Reads a TRC file (tab-separated; empty fields = missing; units mm, cm or m; up axis Y).") +
+       kReturns)
+          .c_str());
+  m.def(
+      "read_trc_bytes",
+      [](const py::bytes& data, const std::string& name) {
+        std::string buffer = data;
+        return read_released([&] { return io::read_trc_bytes(buffer.data(), buffer.size(), name); });
+      },
+      py::arg("data"), py::arg("name") = "<bytes>",
+      (std::string("Reads TRC from bytes; `name` stands for the file in error messages.") + kReturns).c_str());
+  m.def(
+      "read_pc2",
+      [](const std::string& path, double rate) { return read_released([&] { return io::read_pc2(path, rate); }); },
+      py::arg("path"), py::arg("rate"),
+      (std::string("Reads a PC2 point cache. The file holds no names (points become P1, P2, ...) and no rate in Hz: "
+                   "`rate` gives it. NaN coordinates are missing samples.") +
+       kReturns)
+          .c_str());
+  m.def(
+      "read_exr",
+      [](const std::string& path, double default_rate) {
+        return read_released([&] { return io::read_exr(path, default_rate); });
+      },
+      py::arg("path"), py::arg("default_rate"),
+      (std::string("Reads an EXR point cache (one row per frame, one pixel per point, RGB = xyz metres, A = 0 or "
+                   "NaN = missing). Labels, rate, first frame and up axis come from its mocaplabel:* attributes; "
+                   "`default_rate` is used when it has none.") +
+       kReturns)
+          .c_str());
+  def_writer(m, "write_c3d", &io::write_c3d,
+             (std::string("Writes a float, Intel C3D file in mm (or m when units='m'). Residual words: -1 = missing, "
+                          "else round(residual / |POINT:SCALE|) with POINT:SCALE = -0.01 unless residuals exceed "
+                          "2.55; a positive residual never rounds to 0, which means 'filled'.") +
+              kWriterArgs)
+                 .c_str());
+  def_writer(m, "write_trc", &io::write_trc,
+             (std::string("Writes a TRC file in mm (or m); missing samples are three empty fields; residuals are "
+                          "not stored.") +
+              kWriterArgs)
+                 .c_str());
+  def_writer(m, "write_pc2", &io::write_pc2,
+             (std::string("Writes a PC2 point cache (start frame = first_frame, sampling 1); missing samples are "
+                          "NaN. Labels, rate and residuals are not stored.") +
+              kWriterArgs)
+                 .c_str());
+  def_writer(m, "write_exr", &io::write_exr,
+             (std::string("Writes an EXR point cache (FLOAT RGBA, ZIP): one row per frame, one pixel per point, "
+                          "A = 0 and NaN xyz for missing samples; labels, rate, first frame and up axis as "
+                          "attributes. Residuals are not stored.") +
+              kWriterArgs)
+                 .c_str());
+}
 
 }  // namespace mocaplabel::bindings

@@ -1,0 +1,136 @@
+// TRC reading: five header lines (file type; names and values of the header
+// fields; Frame#, Time and the marker names, each followed by two empty
+// fields; X1 Y1 Z1 ...), then one tab-separated row per frame.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string_view>
+#include <vector>
+
+#include "io/c3d_parameters.hpp"
+#include "io/file_bytes.hpp"
+#include "io/text_numbers.hpp"
+#include "mocaplabel/core/errors.hpp"
+#include "mocaplabel/io/trc.hpp"
+
+namespace mocaplabel::io {
+namespace {
+
+std::vector<std::string_view> split_tabs(std::string_view line) {
+  std::vector<std::string_view> fields;
+  std::size_t start = 0;
+  while (true) {
+    std::size_t tab = line.find('\t', start);
+    fields.push_back(line.substr(start, tab == std::string_view::npos ? std::string_view::npos : tab - start));
+    if (tab == std::string_view::npos) break;
+    start = tab + 1;
+  }
+  return fields;
+}
+
+class Lines {
+ public:
+  Lines(const char* data, std::size_t size) : text_(data, size) {}
+  bool next(std::string_view& line) {
+    if (pos_ >= text_.size()) return false;
+    std::size_t end = text_.find('\n', pos_);
+    if (end == std::string_view::npos) end = text_.size();
+    line = text_.substr(pos_, end - pos_);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    pos_ = end + 1;
+    ++number_;
+    return true;
+  }
+  int number() const { return number_; }
+
+ private:
+  std::string_view text_;
+  std::size_t pos_ = 0;
+  int number_ = 0;
+};
+
+}  // namespace
+
+Capture read_trc_bytes(const char* data, std::size_t size, const std::string& name) {
+  auto fail = [&](const std::string& what) -> void { throw FileFormatError(name + ": " + what); };
+  Lines lines(data, size);
+  std::string_view type_line, keys_line, values_line, names_line, axes_line;
+  if (!lines.next(type_line) || !lines.next(keys_line) || !lines.next(values_line) || !lines.next(names_line) ||
+      !lines.next(axes_line))
+    fail("truncated file: a TRC file has five header lines");
+  if (strip(type_line).substr(0, 12) != "PathFileType") fail("not a TRC file (it does not start with PathFileType)");
+
+  const auto keys = split_tabs(keys_line);
+  const auto values = split_tabs(values_line);
+  auto header = [&](std::string_view key) -> std::string_view {
+    for (std::size_t i = 0; i < keys.size() && i < values.size(); ++i)
+      if (strip(keys[i]) == key) return strip(values[i]);
+    return {};
+  };
+  Capture c;
+  c.up_axis = 'Y';
+  auto rate = parse_number(header("DataRate"));
+  if (!rate) rate = parse_number(header("CameraRate"));
+  if (!rate || !(*rate > 0) || !std::isfinite(*rate)) fail("bad header: DataRate must be a positive number");
+  c.rate = *rate;
+  auto markers = parse_number(header("NumMarkers"));
+  const auto names = split_tabs(names_line);
+  // Marker names sit in fields 2, 5, 8, ...: the header line bounds the count.
+  const std::size_t named = names.size() >= 3 ? (names.size() - 2 + 2) / 3 : 0;
+  if (!markers || *markers < 0 || *markers != std::floor(*markers)) fail("bad header: NumMarkers must be a count");
+  if (*markers > static_cast<double>(named))
+    fail("bad header: NumMarkers is " + std::to_string(static_cast<long long>(*markers)) + " but the marker line names " +
+         std::to_string(named));
+  c.columns = static_cast<Index>(*markers);
+  c.units = header("Units").empty() ? std::string("mm") : std::string(header("Units"));
+  double unit = metres_per_unit(c.units);
+  if (unit == 0.0) fail("unknown Units '" + c.units + "' (expected mm, cm or m)");
+  for (Index m = 0; m < c.columns; ++m) {
+    std::string label = trim(std::string(names[static_cast<std::size_t>(2 + 3 * m)]));
+    c.labels.push_back(label.empty() ? "M" + std::to_string(m + 1) : label);
+  }
+
+  // Rows: blank lines are skipped; a short row's absent fields are missing.
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const std::size_t floats_per_row = static_cast<std::size_t>(c.columns) * 3;
+  // Every row is at least two bytes, so rows <= size / 2; cap the samples an
+  // adversarial file could make us allocate at a generous multiple of its size.
+  const std::size_t budget = std::max<std::size_t>(size * 64, std::size_t(1) << 26);
+  std::string_view line;
+  bool first_row = true;
+  while (lines.next(line)) {
+    if (strip(line).empty()) continue;
+    const auto fields = split_tabs(line);
+    auto frame = parse_number(fields[0]);
+    if (!frame) fail("line " + std::to_string(lines.number()) + ": the frame number is not a number");
+    if (first_row) {
+      if (std::fabs(*frame) > 1e15) fail("line " + std::to_string(lines.number()) + ": impossible frame number");
+      c.first_frame = static_cast<std::int64_t>(*frame);
+      first_row = false;
+    }
+    if ((c.xyz.size() + floats_per_row) > budget) fail("impossible counts: more samples than the file could hold");
+    const std::size_t base = c.xyz.size();
+    c.xyz.resize(base + floats_per_row, nan);
+    for (Index m = 0; m < c.columns; ++m) {
+      float v[3];
+      bool present = true;
+      for (int k = 0; k < 3 && present; ++k) {
+        const std::size_t at = static_cast<std::size_t>(2 + 3 * m + k);
+        auto x = at < fields.size() ? parse_number(fields[at]) : std::nullopt;
+        present = x && std::isfinite(*x);
+        if (present) v[k] = static_cast<float>(*x * unit);
+      }
+      if (present)
+        for (int k = 0; k < 3; ++k) c.xyz[base + static_cast<std::size_t>(3 * m + k)] = v[k];
+    }
+    ++c.frames;
+  }
+  return c;
+}
+
+Capture read_trc(const std::string& path) {
+  const auto bytes = read_file_bytes(path);
+  return read_trc_bytes(reinterpret_cast<const char*>(bytes.data()), bytes.size(), path);
+}
+
+}  // namespace mocaplabel::io
