@@ -17,18 +17,34 @@
 namespace mocaplabel::bindings {
 namespace {
 
+// Names from files are usually ASCII or UTF-8; older files use Latin-1, which
+// maps every byte, so a name never fails to decode.
+py::list names(const std::vector<std::string>& v) {
+  py::list out;
+  for (const auto& s : v) {
+    PyObject* o = PyUnicode_DecodeUTF8(s.data(), static_cast<Py_ssize_t>(s.size()), nullptr);
+    if (!o) {
+      PyErr_Clear();
+      o = PyUnicode_DecodeLatin1(s.data(), static_cast<Py_ssize_t>(s.size()), nullptr);
+    }
+    if (!o) throw py::error_already_set();
+    out.append(py::reinterpret_steal<py::str>(o));
+  }
+  return out;
+}
+
 py::dict to_dict(io::Capture&& c) {
   py::dict d;
   const auto frames = static_cast<py::ssize_t>(c.frames), columns = static_cast<py::ssize_t>(c.columns);
   d["points"] = to_numpy(std::move(c.xyz), {frames, columns, 3});
   if (c.residuals.empty()) d["residuals"] = py::none();
   else d["residuals"] = to_numpy(std::move(c.residuals), {frames, columns});
-  d["labels"] = c.labels;
-  d["descriptions"] = c.descriptions;
+  d["labels"] = names(c.labels);
+  d["descriptions"] = names(c.descriptions);
   d["rate"] = c.rate;
   d["first_frame"] = c.first_frame;
   d["up_axis"] = std::string(1, c.up_axis);
-  d["units"] = c.units;
+  d["units"] = names({c.units})[0];
   return d;
 }
 

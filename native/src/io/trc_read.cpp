@@ -42,6 +42,8 @@ class Lines {
     return true;
   }
   int number() const { return number_; }
+  bool at_end() const { return pos_ >= text_.size(); }
+  bool ended_with_break() const { return !text_.empty() && text_.back() == '\n'; }
 
  private:
   std::string_view text_;
@@ -96,6 +98,7 @@ Capture read_trc_bytes(const char* data, std::size_t size, const std::string& na
   // Every row is at least two bytes, so rows <= size / 2; cap the samples an
   // adversarial file could make us allocate at a generous multiple of its size.
   const std::size_t budget = std::max<std::size_t>(size * 64, std::size_t(1) << 26);
+  const auto declared = parse_number(header("NumFrames"));
   std::string_view line;
   bool first_row = true;
   while (lines.next(line)) {
@@ -124,7 +127,13 @@ Capture read_trc_bytes(const char* data, std::size_t size, const std::string& na
         for (int k = 0; k < 3; ++k) c.xyz[base + static_cast<std::size_t>(3 * m + k)] = v[k];
     }
     ++c.frames;
+    // A last line without its line break and short of fields was cut off.
+    if (lines.at_end() && !lines.ended_with_break() && fields.size() < 2 + floats_per_row)
+      fail("truncated file: the last row is cut off");
   }
+  if (declared && *declared > static_cast<double>(c.frames))
+    fail("truncated file: NumFrames is " + std::to_string(static_cast<long long>(*declared)) + " but it holds " +
+         std::to_string(c.frames) + " rows");
   return c;
 }
 

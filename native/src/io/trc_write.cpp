@@ -12,9 +12,11 @@ namespace {
 // A coordinate in the file's unit, as short as possible while reading back
 // (text -> double -> * metres per unit -> float) to exactly the same float.
 void append_coordinate(std::string& out, float metres, double per_metre, double unit) {
-  const float in_unit = static_cast<float>(static_cast<double>(metres) * per_metre);
-  if (static_cast<float>(static_cast<double>(in_unit) * unit) == metres) {
-    append_number(out, in_unit);
+  std::string text;
+  append_number(text, static_cast<float>(static_cast<double>(metres) * per_metre));
+  // The reader parses the text as a double, then scales: check that path.
+  if (auto v = parse_number(text); v && static_cast<float>(*v * unit) == metres) {
+    out += text;
     return;
   }
   append_number(out, static_cast<double>(metres) * per_metre);
