@@ -59,7 +59,6 @@ def labeled_capture(capture: Capture, model, labeling, fill: bool = False) -> Ca
         m = labels[f, c]
         better = confidence[f, c] > best[f, m]
         f, m = f[better], m[better]
-        loser_cols = None
         previous = best[f, m] > -np.inf
         if previous.any():
             loser_cols = _slot_of(taken, labels, f[previous], m[previous], c)

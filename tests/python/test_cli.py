@@ -1,0 +1,118 @@
+"""The command line, run as users run it: python3 -m mocaplabel in a subprocess."""
+
+import json
+import os
+import re
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import mocaplabel
+from mocaplabel import _core
+from mocaplabel.io import read_capture, write_capture
+
+from io_fixtures import small_capture
+
+MARKERSET = "opensim/full_body_41.markerset.json"
+
+
+def run(*args, check=True):
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join(p for p in sys.path if p)
+    r = subprocess.run([sys.executable, "-m", "mocaplabel", *map(str, args)], capture_output=True, text=True,
+                       env=env, timeout=120)
+    if check and r.returncode != 0:
+        raise AssertionError(f"exit {r.returncode}: {r.stderr}")
+    return r
+
+
+def test_info_prints_counts(tmp_path):
+    write_capture(tmp_path / "a.c3d", small_capture())
+    out = run("info", tmp_path / "a.c3d").stdout
+    assert "120 Hz" in out and "frames:  7" in out and "points:  4" in out and "M0, M1" in out
+
+
+def test_convert_and_z_up(tmp_path):
+    cap = small_capture(up_axis="Y")
+    write_capture(tmp_path / "a.trc", cap)
+    run("convert", tmp_path / "a.trc", tmp_path / "b.exr", "--z-up")
+    back = read_capture(tmp_path / "b.exr")
+    assert back.up_axis == "Z"
+    np.testing.assert_allclose(back.points[..., 2], cap.points[..., 1], rtol=1e-6)
+
+
+@pytest.mark.parametrize("args, message", [
+    (["info", "/nonexistent/x.c3d"], "x.c3d"),
+    (["info", "/tmp/x.bvh"], "unknown capture format"),
+    (["convert", "/nonexistent/a.trc", "/tmp/b.c3d"], "a.trc"),
+])
+def test_bad_input_exits_2_without_traceback(args, message):
+    r = run(*args, check=False)
+    assert r.returncode == 2
+    assert message in r.stderr and "Traceback" not in r.stderr
+
+
+def test_corrupt_file_exits_2(tmp_path):
+    (tmp_path / "bad.c3d").write_bytes(b"\x02\x50" + b"\x00" * 100)
+    r = run("info", tmp_path / "bad.c3d", check=False)
+    assert r.returncode == 2 and "bad.c3d" in r.stderr and "truncated" in r.stderr
+
+
+def test_label_with_mismatched_template_exits_2(tmp_path, shared_data):
+    write_capture(tmp_path / "t.c3d", small_capture())
+    r = run("label", tmp_path / "t.c3d", "-o", tmp_path / "o.c3d", "--template", tmp_path / "t.c3d",
+            "--markerset", shared_data / MARKERSET, "--method", "som", check=False)
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert "no trajectory for" in r.stderr or "not in this build" in r.stderr
+    assert not (tmp_path / "o.c3d").exists()
+
+
+def test_strip_writes_shuffled_fragments_and_a_key(tmp_path, shared_data):
+    src = shared_data / "opensim" / "subject02_static.trc"
+    run("strip", src, tmp_path / "raw.trc", "--key", tmp_path / "key.json", "--seed", "4", "--gaps", "0.05")
+    raw = read_capture(tmp_path / "raw.trc")
+    key = json.loads((tmp_path / "key.json").read_text())
+    orig = read_capture(src)
+    assert raw.columns > orig.columns  # gaps cut trajectories into fragments
+    assert all(re.fullmatch(r"\*\d+", n) for n in raw.labels)
+    assert [c["column"] for c in key["columns"]] == raw.labels
+    # Every fragment's points are the true marker's points over its frame range.
+    for k, entry in enumerate(key["columns"][:40]):
+        m = orig.column(entry["marker"])
+        f = np.flatnonzero(raw.present()[:, k])
+        assert f[0] + 1 == entry["first_frame"] and f[-1] + 1 == entry["last_frame"]
+        np.testing.assert_allclose(raw.points[f, k], orig.points[f, m], atol=1e-6)
+
+
+def needs_som():
+    if not hasattr(_core, "SomParams"):
+        pytest.skip("the SOM labeler has not landed in this build")
+
+
+def strip_and_label(tmp_path, shared_data, template):
+    src = shared_data / "opensim" / "subject02_static.trc"
+    run("strip", src, tmp_path / "raw.c3d", "--key", tmp_path / "key.json", "--seed", "1", "--gaps", "0.03")
+    r = run("label", tmp_path / "raw.c3d", "-o", tmp_path / "labeled.c3d", "--template", template,
+            "--markerset", shared_data / MARKERSET, "--method", "som", "--score", tmp_path / "key.json")
+    accuracy = float(re.search(r"accuracy: ([\d.]+) %", r.stdout).group(1))
+    return r, accuracy
+
+
+def test_label_stripped_copy_back_with_its_own_template(tmp_path, shared_data):
+    needs_som()
+    template = shared_data / "opensim" / "subject02_static.trc"
+    r, accuracy = strip_and_label(tmp_path, shared_data, template)
+    print(r.stdout)
+    assert "labeled 300 frames, 41 markers" in r.stdout
+    out = read_capture(tmp_path / "labeled.c3d")
+    assert out.labels[:41] == list(mocaplabel.load_markerset(str(shared_data / MARKERSET)).marker_names)
+    assert accuracy == 100.0
+
+
+def test_label_with_another_subjects_template_prints_accuracy(tmp_path, shared_data):
+    needs_som()
+    r, accuracy = strip_and_label(tmp_path, shared_data, shared_data / "opensim" / "subject01_static.trc")
+    print(r.stdout)
+    assert 0.0 <= accuracy <= 100.0
