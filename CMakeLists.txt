@@ -59,7 +59,8 @@ if(MOCAPLABEL_BUILD_TESTS)
   find_package(GTest REQUIRED)
   file(GLOB_RECURSE MOCAPLABEL_TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/cpp/*.cpp)
   add_executable(mocaplabel_tests ${MOCAPLABEL_TEST_SOURCES})
-  target_include_directories(mocaplabel_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cpp)
+  # native/src too: unit tests may use private helpers (e.g. the C3D number formats).
+  target_include_directories(mocaplabel_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cpp ${PROJECT_SOURCE_DIR}/native/src)
   target_link_libraries(mocaplabel_tests PRIVATE mocaplabel_core GTest::gtest GTest::gtest_main)
   target_compile_definitions(mocaplabel_tests PRIVATE
     MOCAPLABEL_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
