@@ -75,6 +75,12 @@ TEST(C3dReader, DecFloatConversionIsExact) {
   EXPECT_EQ(io::dec_to_float(zero), 0.0f);
 }
 
+std::string processor_name(const ::testing::TestParamInfo<std::tuple<C3dProcessor, bool>>& info) {
+  static const char* names[] = {"Intel", "Dec", "Mips"};
+  return std::string(names[static_cast<int>(std::get<0>(info.param)) - 84]) +
+         (std::get<1>(info.param) ? "Float" : "Integer");
+}
+
 class AllProcessors : public ::testing::TestWithParam<std::tuple<C3dProcessor, bool>> {};
 
 TEST_P(AllProcessors, ReadsTheSameCapture) {
@@ -93,11 +99,7 @@ INSTANTIATE_TEST_SUITE_P(C3dReader, AllProcessors,
                          ::testing::Combine(::testing::Values(C3dProcessor::Intel, C3dProcessor::Dec,
                                                               C3dProcessor::Mips),
                                             ::testing::Bool()),
-                         [](const auto& info) {
-                           const char* names[] = {"Intel", "Dec", "Mips"};
-                           return std::string(names[static_cast<int>(std::get<0>(info.param)) - 84]) +
-                                  (std::get<1>(info.param) ? "Float" : "Integer");
-                         });
+                         processor_name);
 
 TEST(C3dReader, TruncationAnywhereIsAFileFormatError) {
   auto bytes = sample_file(C3dProcessor::Mips, true);
