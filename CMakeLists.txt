@@ -70,6 +70,8 @@ if(MOCAPLABEL_BUILD_TESTS)
 endif()
 
 if(MOCAPLABEL_FUZZ)
+  # The readers under test live in the core: instrument it for coverage and sanitizers too.
+  target_compile_options(mocaplabel_core PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
   file(GLOB MOCAPLABEL_FUZZ_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/native/fuzz/*.cpp)
   foreach(src ${MOCAPLABEL_FUZZ_SOURCES})
     get_filename_component(name ${src} NAME_WE)

@@ -10,7 +10,7 @@ APT_PACKAGES := cmake g++ make libeigen3-dev pybind11-dev libopenexr-dev libgtes
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 export PYTHONPATH := $(CURDIR)/$(BUILD)/python
 
-.PHONY: all deps build test test-cpp test-python test-blender demo bench clean
+.PHONY: all deps build test test-cpp test-python test-blender demo bench fuzz clean
 
 all: build
 
@@ -44,5 +44,19 @@ demo: build
 bench: build
 	$(PYTHON) bench/speed.py
 
+# libFuzzer runs of the file readers (clang, ASan, UBSan), FUZZ_SECONDS each,
+# starting from the seed corpus the project's own writers made.
+FUZZ_SECONDS ?= 60
+FUZZ_BUILD ?= build-fuzz
+fuzz: deps
+	CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOCAPLABEL_FUZZ=ON \
+	  -DMOCAPLABEL_BUILD_PYTHON=OFF -DMOCAPLABEL_BUILD_TESTS=OFF
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_c3d fuzz_trc
+	for t in c3d trc; do \
+	  mkdir -p $(FUZZ_BUILD)/corpus-$$t && \
+	  $(FUZZ_BUILD)/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=2048 -max_len=65536 \
+	    -artifact_prefix=$(FUZZ_BUILD)/crash-$$t- $(FUZZ_BUILD)/corpus-$$t native/fuzz/corpus/$$t || exit 1; \
+	done
+
 clean:
-	rm -rf $(BUILD) dist
+	rm -rf $(BUILD) $(FUZZ_BUILD) dist
