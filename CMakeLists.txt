@@ -71,13 +71,14 @@ endif()
 
 if(MOCAPLABEL_FUZZ)
   # The readers under test live in the core: instrument it for coverage and sanitizers too.
-  target_compile_options(mocaplabel_core PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+  # -fno-sanitize-recover: undefined behaviour stops the run like a crash, so the fuzzer reports it.
+  target_compile_options(mocaplabel_core PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
   file(GLOB MOCAPLABEL_FUZZ_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/native/fuzz/*.cpp)
   foreach(src ${MOCAPLABEL_FUZZ_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE mocaplabel_core)
-    target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
     target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   endforeach()
 endif()

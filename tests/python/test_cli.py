@@ -92,8 +92,11 @@ def needs_som():
 
 
 def strip_and_label(tmp_path, shared_data, template):
+    # The static trial's 8 virtual joint centres are not markers of the set (and
+    # no raw capture holds them): the stripped copy keeps the set's 41 markers.
     src = shared_data / "opensim" / "subject02_static.trc"
-    run("strip", src, tmp_path / "raw.c3d", "--key", tmp_path / "key.json", "--seed", "1", "--gaps", "0.03")
+    run("strip", src, tmp_path / "raw.c3d", "--key", tmp_path / "key.json", "--seed", "1", "--gaps", "0.03",
+        "--markerset", shared_data / MARKERSET)
     r = run("label", tmp_path / "raw.c3d", "-o", tmp_path / "labeled.c3d", "--template", template,
             "--markerset", shared_data / MARKERSET, "--method", "som", "--score", tmp_path / "key.json")
     accuracy = float(re.search(r"accuracy: ([\d.]+) %", r.stdout).group(1))
@@ -109,6 +112,8 @@ def test_label_stripped_copy_back_with_its_own_template(tmp_path, shared_data):
     out = read_capture(tmp_path / "labeled.c3d")
     assert out.labels[:41] == list(mocaplabel.load_markerset(str(shared_data / MARKERSET)).marker_names)
     assert accuracy == 100.0
+    raw = read_capture(tmp_path / "raw.c3d")
+    assert raw.columns > 41  # the gaps did cut trajectories into fragments
 
 
 def test_label_with_another_subjects_template_prints_accuracy(tmp_path, shared_data):

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 
@@ -38,6 +39,10 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_BAD_INPUT
     try:
         return args.run(args) or 0
+    except BrokenPipeError:
+        # The reader of our output went away (e.g. `| head`): not an error of the input.
+        sys.stdout = open(os.devnull, "w")
+        return 0
     except (BadInput, _core.MocapError, ValueError, OSError, KeyError) as e:
         if isinstance(e, _core.Cancelled):
             print("mocaplabel: cancelled", file=sys.stderr)

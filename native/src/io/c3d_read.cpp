@@ -3,6 +3,7 @@
 // (int16 or float), then the frame's analog samples, which are skipped.
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "io/c3d_bytes.hpp"
@@ -34,7 +35,8 @@ void frame_range(const C3dBytes& bytes, const C3dParameters& params, std::int64_
   frames = last >= first ? last - first + 1 : 0;
   auto s0 = params.count("TRIAL", "ACTUAL_START_FIELD", 0), s1 = params.count("TRIAL", "ACTUAL_START_FIELD", 1);
   auto e0 = params.count("TRIAL", "ACTUAL_END_FIELD", 0), e1 = params.count("TRIAL", "ACTUAL_END_FIELD", 1);
-  if (s0 && s1 && e0 && e1) {
+  auto word16 = [](const std::optional<double>& v) { return v && *v >= 0 && *v <= 65535 && *v == std::floor(*v); };
+  if (word16(s0) && word16(s1) && word16(e0) && word16(e1)) {
     const auto start = static_cast<std::int64_t>(*s0) + (static_cast<std::int64_t>(*s1) << 16);
     const auto end = static_cast<std::int64_t>(*e0) + (static_cast<std::int64_t>(*e1) << 16);
     if (end >= start && start >= 0) {
@@ -43,7 +45,8 @@ void frame_range(const C3dBytes& bytes, const C3dParameters& params, std::int64_
       return;
     }
   }
-  if (auto n = params.count("POINT", "FRAMES"); n && *n >= 0 && std::isfinite(*n) && *n > static_cast<double>(frames))
+  // (Beyond 1e15 the truncation check rejects it anyway; the bound keeps the cast defined.)
+  if (auto n = params.count("POINT", "FRAMES"); n && *n >= 0 && *n < 1e15 && *n > static_cast<double>(frames))
     frames = static_cast<std::int64_t>(*n);  // the header's last frame stops at 65535
 }
 
@@ -52,7 +55,7 @@ void frame_range(const C3dBytes& bytes, const C3dParameters& params, std::int64_
 std::int64_t analog_words(const C3dBytes& bytes, const C3dParameters& params, double point_rate) {
   auto used = params.count("ANALOG", "USED");
   auto rate = params.number("ANALOG", "RATE");
-  if (used && *used >= 0 && rate && *rate > 0 && point_rate > 0 && std::isfinite(*rate)) {
+  if (used && *used >= 0 && *used <= 65535 && rate && *rate > 0 && point_rate > 0 && std::isfinite(*rate)) {
     if (*used == 0) return 0;
     const double per_frame = std::round(*rate / point_rate);
     if (per_frame >= 1 && per_frame < 65536) return static_cast<std::int64_t>(*used) * static_cast<std::int64_t>(per_frame);

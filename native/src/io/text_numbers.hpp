@@ -38,4 +38,10 @@ inline void append_number(std::string& out, float v) {
   out.append(buf, ec == std::errc() ? end : buf);
 }
 
+inline std::string number_text(double v) {
+  std::string s;
+  append_number(s, v);
+  return s;
+}
+
 }  // namespace mocaplabel::io

@@ -81,7 +81,7 @@ Capture read_trc_bytes(const char* data, std::size_t size, const std::string& na
   const std::size_t named = names.size() >= 3 ? (names.size() - 2 + 2) / 3 : 0;
   if (!markers || *markers < 0 || *markers != std::floor(*markers)) fail("bad header: NumMarkers must be a count");
   if (*markers > static_cast<double>(named))
-    fail("bad header: NumMarkers is " + std::to_string(static_cast<long long>(*markers)) + " but the marker line names " +
+    fail("bad header: NumMarkers is " + number_text(*markers) + " but the marker line names " +
          std::to_string(named));
   c.columns = static_cast<Index>(*markers);
   c.units = header("Units").empty() ? std::string("mm") : std::string(header("Units"));
@@ -132,7 +132,7 @@ Capture read_trc_bytes(const char* data, std::size_t size, const std::string& na
       fail("truncated file: the last row is cut off");
   }
   if (declared && *declared > static_cast<double>(c.frames))
-    fail("truncated file: NumFrames is " + std::to_string(static_cast<long long>(*declared)) + " but it holds " +
+    fail("truncated file: NumFrames is " + number_text(*declared) + " but it holds " +
          std::to_string(c.frames) + " rows");
   return c;
 }
