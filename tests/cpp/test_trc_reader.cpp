@@ -32,6 +32,12 @@ TEST(TrcReader, EmptyFieldsAreMissingAndFramesStartAnywhere) {
   EXPECT_FLOAT_EQ(c.xyz[11], 0.009f);
 }
 
+TEST(TrcReader, AllZeroCoordinatesAreMissing) {
+  auto c = read(kHeader + "23\t0\t0\t0\t0\t0\t0\t1\n24\t0.1\t1\t2\t3\t4\t5\t6\n");
+  EXPECT_TRUE(std::isnan(c.xyz[0]));
+  EXPECT_FLOAT_EQ(c.xyz[5], 0.001f);  // one zero coordinate is a coordinate
+}
+
 TEST(TrcReader, SpacesInsideAFieldDoNotSplitIt) {
   // Splitting on white space would shift B's fields into A's.
   auto c = read(kHeader + "23\t 0.0\t\t\t\t7\t8\t9\n24\t0.1\t1\t2\t3\t4\t5\t6\n");

@@ -123,6 +123,9 @@ Capture read_trc_bytes(const char* data, std::size_t size, const std::string& na
         present = x && std::isfinite(*x);
         if (present) v[k] = static_cast<float>(*x * unit);
       }
+      // All-zero coordinates are how several exporters write a missing marker
+      // (as in C3D); no real marker sits exactly on the lab origin.
+      if (present && v[0] == 0.0f && v[1] == 0.0f && v[2] == 0.0f) present = false;
       if (present)
         for (int k = 0; k < 3; ++k) c.xyz[base + static_cast<std::size_t>(3 * m + k)] = v[k];
     }

@@ -10,7 +10,8 @@
 namespace mocaplabel::io {
 
 // Reads a TRC file: an empty field is a missing coordinate (a marker is missing
-// when any of its three fields is empty or not a number), frame numbers may
+// when any of its three fields is empty or not a number, or all three are 0
+// as some exporters write missing markers), frame numbers may
 // start anywhere, the time column may be padded with spaces. Units "mm", "cm",
 // "m" become metres; the up axis is Y (the OpenSim convention). Throws
 // FileFormatError naming the file.
