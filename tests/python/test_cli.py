@@ -121,3 +121,23 @@ def test_label_with_another_subjects_template_prints_accuracy(tmp_path, shared_d
     r, accuracy = strip_and_label(tmp_path, shared_data, shared_data / "opensim" / "subject01_static.trc")
     print(r.stdout)
     assert 0.0 <= accuracy <= 100.0
+
+
+def test_default_method_missing_from_the_build_is_a_clear_error(tmp_path):
+    if hasattr(_core, "RobustParams"):
+        pytest.skip("the robust labeler is in this build")
+    cap = small_capture()
+    write_capture(tmp_path / "in.c3d", cap)
+    (tmp_path / "set.json").write_text(json.dumps({"segments": {"s": None}, "markers": {"M0": "s"}}))
+    r = run("label", tmp_path / "in.c3d", "-o", tmp_path / "out.c3d", "--template", tmp_path / "in.c3d",
+            "--markerset", tmp_path / "set.json", check=False)
+    assert r.returncode == 2 and "'robust' method is not in this build" in r.stderr
+    assert "Traceback" not in r.stderr
+
+
+def test_bad_param_exits_2(tmp_path, shared_data):
+    needs_som()
+    src = shared_data / "opensim" / "subject02_static.trc"
+    r = run("label", src, "-o", tmp_path / "o.c3d", "--template", src, "--markerset", shared_data / MARKERSET,
+            "--method", "som", "--param", "no_such_thing=1", check=False)
+    assert r.returncode == 2 and "unknown parameter 'no_such_thing'" in r.stderr
