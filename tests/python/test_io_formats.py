@@ -132,3 +132,11 @@ def test_writer_rejects_bad_shapes(tmp_path):
         _core.write_c3d(str(tmp_path / "x.c3d"), np.zeros((2, 3, 3), np.float32), ["a"], 60.0)
     with pytest.raises(ValueError, match="rate"):
         _core.write_trc(str(tmp_path / "x.trc"), np.zeros((2, 1, 3), np.float32), ["a"], 0.0)
+
+
+@pytest.mark.parametrize("ext", [".c3d", ".trc", ".pc2"])
+def test_empty_take_round_trips(tmp_path, ext):
+    cap = mocaplabel.Capture(np.zeros((0, 2, 3), np.float32), ["A", "B"], rate=50.0, meta={"units": "m"})
+    write_capture(tmp_path / f"e{ext}", cap)
+    back = read_capture(tmp_path / f"e{ext}", rate=50.0)
+    assert back.frames == 0 and back.columns == 2

@@ -145,7 +145,7 @@ std::vector<std::uint8_t> c3d_bytes(const Capture& c) {
   const float step = residual_step(c);
   const auto frames = static_cast<std::int64_t>(c.frames);
   const std::int64_t first = std::clamp<std::int64_t>(c.first_frame, 1, 0x7fffffff);
-  const std::int64_t last = first + std::max<std::int64_t>(frames, 1) - 1;
+  const std::int64_t last = first + frames - 1;  // below first for an empty take
 
   // Data comes right after the parameters: write them first to learn where.
   ParameterWriter w;
@@ -183,7 +183,7 @@ std::vector<std::uint8_t> c3d_bytes(const Capture& c) {
   set16(header, 2, static_cast<int>(c.columns));
   set16(header, 4, 0);  // analog words per frame
   set16(header, 6, static_cast<int>(std::min<std::int64_t>(first, 65535)));
-  set16(header, 8, static_cast<int>(std::min<std::int64_t>(last, 65535)));
+  set16(header, 8, static_cast<int>(std::clamp<std::int64_t>(last, 0, 65535)));
   set16(header, 10, 10);  // maximum interpolation gap
   set_float(header, 12, -step);
   set16(header, 16, data_block);
