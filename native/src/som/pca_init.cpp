@@ -1,0 +1,121 @@
+#include "mocaplabel/som/pca_init.hpp"
+
+#include <algorithm>
+#include <array>
+#include <limits>
+#include <numeric>
+
+#include <Eigen/Eigenvalues>
+
+#include "mocaplabel/core/errors.hpp"
+
+namespace mocaplabel {
+namespace {
+
+// Extents below this (metres) are treated as a flat direction.
+constexpr double kFlat = 1e-9;
+
+double median(std::vector<double> v) {
+  const size_t n = v.size();
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n / 2), v.end());
+  double upper = v[n / 2];
+  if (n % 2 == 1) return upper;
+  double lower = *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n / 2));
+  return 0.5 * (lower + upper);
+}
+
+// A point set's median and principal axes (columns), ordered by extent.
+struct PrincipalFrame {
+  Eigen::RowVector3d centre;
+  Eigen::Matrix3d axes;
+  Eigen::Vector3d extents;
+};
+
+PrincipalFrame principal_frame(const Positions& pts) {
+  PrincipalFrame f;
+  for (int k = 0; k < 3; ++k) {
+    std::vector<double> column(static_cast<size_t>(pts.rows()));
+    for (Index r = 0; r < pts.rows(); ++r) column[static_cast<size_t>(r)] = pts(r, k);
+    f.centre(k) = median(std::move(column));
+  }
+  const Positions centred = pts.rowwise() - f.centre;
+  const Eigen::Matrix3d scatter = centred.transpose() * centred / static_cast<double>(pts.rows());
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+  // Eigen (like NumPy's eigh) sorts ascending; start from the largest variance.
+  Eigen::Matrix3d by_variance = eig.eigenvectors().rowwise().reverse();
+  // A canonical sign (largest component positive) only makes the result
+  // independent of the solver; the sign search below does the real work.
+  for (int k = 0; k < 3; ++k) {
+    Eigen::Index big = 0;
+    by_variance.col(k).cwiseAbs().maxCoeff(&big);
+    if (by_variance(big, k) < 0) by_variance.col(k) *= -1.0;
+  }
+  const Positions projected = centred * by_variance;
+  Eigen::Vector3d extent = (projected.colwise().maxCoeff() - projected.colwise().minCoeff()).transpose();
+  std::array<int, 3> order{0, 1, 2};
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return extent(a) > extent(b); });
+  for (int k = 0; k < 3; ++k) {
+    f.axes.col(k) = by_variance.col(order[k]);
+    f.extents(k) = extent(order[k]);
+  }
+  return f;
+}
+
+}  // namespace
+
+double mean_nearest_distance(const Positions& a, const Positions& b) {
+  auto one_way = [](const Positions& from, const Positions& to) {
+    double sum = 0.0;
+    for (Index i = 0; i < from.rows(); ++i) {
+      double best = std::numeric_limits<double>::infinity();
+      for (Index j = 0; j < to.rows(); ++j) best = std::min(best, (from.row(i) - to.row(j)).squaredNorm());
+      sum += std::sqrt(best);
+    }
+    return sum / static_cast<double>(from.rows());
+  };
+  return one_way(a, b) + one_way(b, a);
+}
+
+Positions som_initialise(const SkeletonModel& model, const Positions& cloud) {
+  if (cloud.rows() == 0) throw InvalidArgument("cannot initialise the SOM from a frame without points");
+  if (!cloud.allFinite()) throw InvalidArgument("the initialisation cloud has non-finite coordinates");
+  if (model.marker_count() == 0) throw InvalidArgument("the skeleton model has no markers");
+  const PrincipalFrame fc = principal_frame(cloud);
+  const PrincipalFrame fm = principal_frame(model.rest());
+
+  // Scale each model axis to the cloud's extent along the matching axis. A
+  // flat direction of either set carries no scale: it takes the mean scale of
+  // the others (1 when all are flat, e.g. a single point).
+  Eigen::Vector3d scale = Eigen::Vector3d::Zero();
+  std::array<bool, 3> valid{};
+  double sum = 0.0;
+  int n_valid = 0;
+  for (int k = 0; k < 3; ++k) {
+    valid[k] = fc.extents(k) > kFlat && fm.extents(k) > kFlat;
+    if (valid[k]) scale(k) = fc.extents(k) / fm.extents(k), sum += scale(k), ++n_valid;
+  }
+  for (int k = 0; k < 3; ++k)
+    if (!valid[k]) scale(k) = n_valid > 0 ? sum / n_valid : 1.0;
+
+  // Model coordinates in its own principal frame, scaled.
+  const Positions local = ((model.rest().rowwise() - fm.centre) * fm.axes) * scale.asDiagonal();
+
+  // PCA axes have arbitrary sign, so the axis mapping is only known up to a
+  // flip per axis. Flips with an odd count would mirror the model and swap
+  // left and right, so only the four that keep the mapping a proper rotation
+  // are candidates; the one that fits the cloud best (smallest symmetric mean
+  // nearest-neighbour distance) wins, the first on a tie.
+  const double handedness = fc.axes.determinant() * fm.axes.determinant();
+  Positions best;
+  double best_fit = std::numeric_limits<double>::infinity();
+  for (int bits = 0; bits < 8; ++bits) {
+    Eigen::Vector3d flip(bits & 1 ? -1.0 : 1.0, bits & 2 ? -1.0 : 1.0, bits & 4 ? -1.0 : 1.0);
+    if (flip.prod() * handedness < 0) continue;
+    Positions candidate = (local * flip.asDiagonal() * fc.axes.transpose()).rowwise() + fc.centre;
+    double fit = mean_nearest_distance(cloud, candidate);
+    if (fit < best_fit) best_fit = fit, best = std::move(candidate);
+  }
+  return best;
+}
+
+}  // namespace mocaplabel
