@@ -89,8 +89,8 @@ void define_som(py::module_& m) {
       },
       py::arg("model"), py::arg("cloud"),
       "The SOM's initial neurons for one frame: cloud (points, 3) float32 metres, NaN rows ignored. The model's "
-      "rest positions are median-centred, their principal axes (ordered by extent) mapped onto the cloud's, "
-      "scaled to the cloud's extents and moved to its median; of the four sign choices that keep the mapping a "
+      "rest positions and the cloud are centred on their geometric medians, the model's principal axes "
+      "(ordered by extent) mapped onto the cloud's, scaled to the cloud's extents and moved to its median; of the four sign choices that keep the mapping a "
       "proper rotation, the best fitting one is kept. Returns (markers, 3) float64 metres. Raises ValueError "
       "when the cloud has no point.");
 

@@ -20,7 +20,8 @@ void SomParams::validate() const {
   require(std::isfinite(sigma) && sigma > 0, "sigma", sigma, "must be a positive number of metres");
   require(std::isfinite(lpm) && lpm >= 0 && lpm <= 1, "lpm", lpm, "must be in [0, 1]");
   require(max_iterations >= 1, "max_iterations", max_iterations, "must be at least 1");
-  require(std::isfinite(tolerance) && tolerance >= 0, "tolerance", tolerance, "must be a non-negative number of metres");
+  require(std::isfinite(tolerance) && tolerance >= 0, "tolerance", tolerance,
+          "must be a non-negative number of metres");
 }
 
 }  // namespace mocaplabel

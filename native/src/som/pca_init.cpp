@@ -14,14 +14,34 @@ namespace {
 
 // Extents below this (metres) are treated as a flat direction.
 constexpr double kFlat = 1e-9;
+// Weiszfeld's iteration: stop after this many steps or a step below the
+// tolerance (metres); a point nearer than kCoincident to the estimate is skipped.
+constexpr int kMedianIterations = 200;
+constexpr double kMedianTolerance = 1e-10;
+constexpr double kCoincident = 1e-12;
 
-double median(std::vector<double> v) {
-  const size_t n = v.size();
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n / 2), v.end());
-  double upper = v[n / 2];
-  if (n % 2 == 1) return upper;
-  double lower = *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n / 2));
-  return 0.5 * (lower + upper);
+// The geometric median (the point with the smallest sum of distances to the
+// set), by Weiszfeld's iteration from the mean. Like the per-coordinate median
+// it ignores a few stray points, but unlike it, it turns with the cloud, so the
+// initialisation of a rotated cloud is the rotated initialisation.
+Eigen::RowVector3d geometric_median(const Positions& pts) {
+  Eigen::RowVector3d y = pts.colwise().mean();
+  for (int iteration = 0; iteration < kMedianIterations; ++iteration) {
+    Eigen::RowVector3d weighted = Eigen::RowVector3d::Zero();
+    double weights = 0.0;
+    for (Index i = 0; i < pts.rows(); ++i) {
+      const double d = (pts.row(i) - y).norm();
+      if (d < kCoincident) continue;  // a point at the estimate has no direction
+      weighted += pts.row(i) / d;
+      weights += 1.0 / d;
+    }
+    if (weights == 0.0) break;
+    const Eigen::RowVector3d next = weighted / weights;
+    const double step = (next - y).norm();
+    y = next;
+    if (step < kMedianTolerance) break;
+  }
+  return y;
 }
 
 // A point set's median and principal axes (columns), ordered by extent.
@@ -33,11 +53,7 @@ struct PrincipalFrame {
 
 PrincipalFrame principal_frame(const Positions& pts) {
   PrincipalFrame f;
-  for (int k = 0; k < 3; ++k) {
-    std::vector<double> column(static_cast<size_t>(pts.rows()));
-    for (Index r = 0; r < pts.rows(); ++r) column[static_cast<size_t>(r)] = pts(r, k);
-    f.centre(k) = median(std::move(column));
-  }
+  f.centre = geometric_median(pts);
   const Positions centred = pts.rowwise() - f.centre;
   const Eigen::Matrix3d scatter = centred.transpose() * centred / static_cast<double>(pts.rows());
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);

@@ -8,7 +8,8 @@
 namespace mocaplabel {
 
 // The model's rest positions aligned to cloud (rows = present points, metres):
-// both are centred on their component-wise medians; the model's principal
+// both are centred on their geometric medians (robust to stray points and,
+// unlike per-coordinate medians, independent of orientation); the model's principal
 // axes, ordered by extent (max - min of the projections), are mapped onto the
 // cloud's, ordered the same way; the model is scaled per axis to the cloud's
 // extents and moved to the cloud's median. Of the axis sign flips that keep
