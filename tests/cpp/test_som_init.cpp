@@ -120,3 +120,32 @@ TEST(SomInit, RejectsEmptyOrNonFiniteClouds) {
   bad << 0, 0, 0, std::nan(""), 0, 0;
   EXPECT_THROW(som_initialise(model, bad), InvalidArgument);
 }
+
+TEST(SomInit, SurvivesAMissingMarkerThatReordersTheExtents) {
+  // The figure's height (1.69 m) just beats its span (1.68 m); without the head
+  // markers the span is the longest axis, so the extent order pairs the axes
+  // wrongly and only trying the other pairings finds the figure.
+  const SkeletonModel model = som_test::figure();
+  std::mt19937 rng(17);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::Matrix3d R = som_test::random_rotation(rng);
+    const Positions truth = som_test::transformed(model.rest(), R, Eigen::Vector3d(0, 1, 0));
+    std::vector<Index> kept;
+    for (Index m = 0; m < truth.rows(); ++m)
+      if (model.marker_set().marker_names()[m] != "HEAD" && model.marker_set().marker_names()[m] != "LFHD")
+        kept.push_back(m);
+    Positions cloud(static_cast<Index>(kept.size()), 3);
+    for (size_t i = 0; i < kept.size(); ++i) cloud.row(static_cast<Index>(i)) = truth.row(kept[i]);
+    const Positions got = som_initialise(model, cloud);
+    // The missing head shrinks the height scale (so the neck lands low), but
+    // the figure stands the right way: a wrong pairing puts markers a metre off.
+    int nearest_right = 0;
+    for (Index m : kept) {
+      EXPECT_LT((got.row(m) - truth.row(m)).norm(), 0.3) << "trial " << trial << " marker " << m;
+      Index nearest = 0;
+      (got.rowwise() - truth.row(m)).rowwise().squaredNorm().minCoeff(&nearest);
+      nearest_right += nearest == m ? 1 : 0;
+    }
+    EXPECT_GE(nearest_right, static_cast<int>(kept.size()) - 1) << "trial " << trial;
+  }
+}

@@ -4,6 +4,8 @@ tests can compare the two point for point. Slow on purpose: plain loops."""
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 
 MASK = (1 << 64) - 1
@@ -77,24 +79,27 @@ def mean_nearest(a: np.ndarray, b: np.ndarray) -> float:
 
 
 def initialise(rest: np.ndarray, cloud: np.ndarray) -> np.ndarray:
-    """PCA alignment of the model onto the cloud, best of the four proper sign flips."""
+    """PCA alignment of the model onto the cloud: the best fit over the axis pairings and
+    the four proper sign flips of each."""
     cc, vc, ec = principal_frame(cloud)
     cm, vm, em = principal_frame(rest)
-    valid = (ec > 1e-9) & (em > 1e-9)
-    scale = np.where(valid, ec / np.where(valid, em, 1.0), 0.0)
-    fill = scale[valid].mean() if valid.any() else 1.0
-    scale[~valid] = fill
-    local = (rest - cm) @ vm * scale
-    handed = np.linalg.det(vc) * np.linalg.det(vm)
+    local = (rest - cm) @ vm
     best, best_fit = None, np.inf
-    for bits in range(8):
-        flip = np.array([-1.0 if bits & (1 << k) else 1.0 for k in range(3)])
-        if np.prod(flip) * handed < 0:
-            continue
-        cand = (local * flip) @ vc.T + cc
-        fit = mean_nearest(cloud, cand)
-        if fit < best_fit:
-            best, best_fit = cand, fit
+    for pairing in itertools.permutations(range(3)):  # lexicographic, the extent order first
+        c = ec[list(pairing)]
+        valid = (c > 1e-9) & (em > 1e-9)
+        scale = np.where(valid, c / np.where(valid, em, 1.0), 0.0)
+        scale[~valid] = scale[valid].mean() if valid.any() else 1.0
+        to_cloud = vc[:, list(pairing)]
+        handed = np.linalg.det(to_cloud) * np.linalg.det(vm)
+        for bits in range(8):
+            flip = np.array([-1.0 if bits & (1 << k) else 1.0 for k in range(3)])
+            if np.prod(flip) * handed < 0:
+                continue
+            cand = (local * (scale * flip)) @ to_cloud.T + cc
+            fit = mean_nearest(cloud, cand)
+            if fit < best_fit:
+                best, best_fit = cand, fit
     return best
 
 

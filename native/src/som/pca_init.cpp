@@ -77,6 +77,25 @@ PrincipalFrame principal_frame(const Positions& pts) {
   return f;
 }
 
+// Per model axis k, the cloud's extent along axis pairing[k] over the model's
+// extent along k. A flat direction of either set carries no scale: it takes
+// the mean scale of the others (1 when all are flat, e.g. a single point).
+Eigen::Vector3d axis_scales(const Eigen::Vector3d& model_extents, const Eigen::Vector3d& cloud_extents,
+                            const std::array<int, 3>& pairing) {
+  Eigen::Vector3d scale = Eigen::Vector3d::Zero();
+  std::array<bool, 3> valid{};
+  double sum = 0.0;
+  int n_valid = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double c = cloud_extents(pairing[k]), m = model_extents(k);
+    valid[k] = c > kFlat && m > kFlat;
+    if (valid[k]) scale(k) = c / m, sum += scale(k), ++n_valid;
+  }
+  for (int k = 0; k < 3; ++k)
+    if (!valid[k]) scale(k) = n_valid > 0 ? sum / n_valid : 1.0;
+  return scale;
+}
+
 }  // namespace
 
 double mean_nearest_distance(const Positions& a, const Positions& b) {
@@ -99,38 +118,34 @@ Positions som_initialise(const SkeletonModel& model, const Positions& cloud) {
   const PrincipalFrame fc = principal_frame(cloud);
   const PrincipalFrame fm = principal_frame(model.rest());
 
-  // Scale each model axis to the cloud's extent along the matching axis. A
-  // flat direction of either set carries no scale: it takes the mean scale of
-  // the others (1 when all are flat, e.g. a single point).
-  Eigen::Vector3d scale = Eigen::Vector3d::Zero();
-  std::array<bool, 3> valid{};
-  double sum = 0.0;
-  int n_valid = 0;
-  for (int k = 0; k < 3; ++k) {
-    valid[k] = fc.extents(k) > kFlat && fm.extents(k) > kFlat;
-    if (valid[k]) scale(k) = fc.extents(k) / fm.extents(k), sum += scale(k), ++n_valid;
-  }
-  for (int k = 0; k < 3; ++k)
-    if (!valid[k]) scale(k) = n_valid > 0 ? sum / n_valid : 1.0;
-
-  // Model coordinates in its own principal frame, scaled.
-  const Positions local = ((model.rest().rowwise() - fm.centre) * fm.axes) * scale.asDiagonal();
-
-  // PCA axes have arbitrary sign, so the axis mapping is only known up to a
-  // flip per axis. Flips with an odd count would mirror the model and swap
-  // left and right, so only the four that keep the mapping a proper rotation
-  // are candidates; the one that fits the cloud best (smallest symmetric mean
-  // nearest-neighbour distance) wins, the first on a tie.
-  const double handedness = fc.axes.determinant() * fm.axes.determinant();
+  // The paper pairs the axes by extent order. When two extents are close
+  // that order is a coin toss (a T-pose spans about its height, and one hidden
+  // hand marker swaps them), so every pairing of model axes with cloud axes is
+  // a candidate, the extent order first.
+  // PCA axes also have arbitrary sign, so each pairing is only known up to a
+  // flip per axis. Mappings with negative determinant would mirror the model
+  // and swap left and right, so only the four flips that keep the mapping a
+  // proper rotation are candidates. The candidate that fits the cloud best
+  // (smallest symmetric mean nearest-neighbour distance) wins, the first on a
+  // tie.
+  const Positions local = (model.rest().rowwise() - fm.centre) * fm.axes;
   Positions best;
   double best_fit = std::numeric_limits<double>::infinity();
-  for (int bits = 0; bits < 8; ++bits) {
-    Eigen::Vector3d flip(bits & 1 ? -1.0 : 1.0, bits & 2 ? -1.0 : 1.0, bits & 4 ? -1.0 : 1.0);
-    if (flip.prod() * handedness < 0) continue;
-    Positions candidate = (local * flip.asDiagonal() * fc.axes.transpose()).rowwise() + fc.centre;
-    double fit = mean_nearest_distance(cloud, candidate);
-    if (fit < best_fit) best_fit = fit, best = std::move(candidate);
-  }
+  std::array<int, 3> pairing{0, 1, 2};  // model axis k -> cloud axis pairing[k]
+  do {
+    const Eigen::Vector3d scale = axis_scales(fm.extents, fc.extents, pairing);
+    Eigen::Matrix3d to_cloud;  // column k: the cloud axis model axis k goes to
+    for (int k = 0; k < 3; ++k) to_cloud.col(k) = fc.axes.col(pairing[k]);
+    const double handedness = to_cloud.determinant() * fm.axes.determinant();
+    for (int bits = 0; bits < 8; ++bits) {
+      const Eigen::Vector3d flip(bits & 1 ? -1.0 : 1.0, bits & 2 ? -1.0 : 1.0, bits & 4 ? -1.0 : 1.0);
+      if (flip.prod() * handedness < 0) continue;
+      Positions candidate =
+          (local * (scale.cwiseProduct(flip)).asDiagonal() * to_cloud.transpose()).rowwise() + fc.centre;
+      const double fit = mean_nearest_distance(cloud, candidate);
+      if (fit < best_fit) best_fit = fit, best = std::move(candidate);
+    }
+  } while (std::next_permutation(pairing.begin(), pairing.end()));
   return best;
 }
 
