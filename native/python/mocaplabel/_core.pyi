@@ -44,6 +44,27 @@ class Labeling:
     iterations: np.ndarray   # (frames,) int32
 
 # --- som --------------------------------------------------------------------
+class SomParams:
+    """epsilon (winner's learning rate), sigma (neighbourhood, metres; also the
+    confidence scale), lpm (others' rate / epsilon), max_iterations per frame,
+    tolerance (metres of the largest neuron move that counts as converged)."""
+    def __init__(self, epsilon: float = 0.049, sigma: float = 0.03, lpm: float = 0.4,
+                 max_iterations: int = 50, tolerance: float = 1e-4) -> None: ...
+    epsilon: float
+    sigma: float
+    lpm: float
+    max_iterations: int
+    tolerance: float
+    def validate(self) -> None: ...
+
+def som_label(model: SkeletonModel, points: npt.ArrayLike, params: SomParams = ...,
+              seed: int = 0, progress: Progress = None) -> Labeling: ...
+def som_initialise(model: SkeletonModel, cloud: npt.ArrayLike) -> np.ndarray: ...  # (markers, 3) float64
+def som_error(labeling: Labeling, points: npt.ArrayLike,
+              max_iterations: int = 50) -> tuple[np.ndarray, float]: ...  # per frame (F,) float64, mean
+def som_grid_search(model: SkeletonModel, points: npt.ArrayLike, epsilons: list[float], sigmas: list[float],
+                    lpms: list[float], max_iterations: int = 50, tolerance: float = 1e-4, seed: int = 0,
+                    progress: Progress = None) -> tuple[np.ndarray, tuple[float, float, float]]: ...
 
 # --- io ---------------------------------------------------------------------
 
