@@ -74,6 +74,18 @@ TEST(SomSegmentLengths, HandComputedChain) {
   EXPECT_TRUE(n.row(2).isApprox(Eigen::RowVector3d(1 + 1 / std::sqrt(10.0), 3 / std::sqrt(10.0), 0), 1e-14));
 }
 
+TEST(SomSegmentLengths, SymmetricStepMovesParentAndChildHalfWay) {
+  MarkerSet set("pair", {"a", "b"}, {-1, 0}, {"A", "B"}, {0, 1});
+  Positions rest(2, 3);
+  rest << 0, 0, 0, 1, 0, 0;
+  const SomTree tree{SkeletonModel(set, rest)};
+  Positions n(2, 3);
+  n << 0, 0, 0, 2, 0, 0;  // one metre too long
+  preserve_segment_lengths(n, tree, true);
+  EXPECT_TRUE(n.row(0).isApprox(Eigen::RowVector3d(0.5, 0, 0)));
+  EXPECT_TRUE(n.row(1).isApprox(Eigen::RowVector3d(1.5, 0, 0)));
+}
+
 TEST(SomSegmentLengths, RestoresEveryRestLengthAfterRandomDisplacement) {
   const SkeletonModel model = som_test::figure();
   const SomTree tree(model);

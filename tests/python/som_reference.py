@@ -113,14 +113,21 @@ def depth_order(parents) -> list[int]:
     return sorted(range(len(parents)), key=lambda m: depth[m])
 
 
-def preserve_lengths(neurons, parents, rest_lengths, order):
+def preserve_lengths(neurons, parents, rest_lengths, order, symmetric=False):
+    """The child to its rest distance from the parent; symmetric: both move half way."""
     for m in order:
         p = parents[m]
         if p < 0:
             continue
         v = neurons[m] - neurons[p]
         n = np.linalg.norm(v)
-        if n > 0:
+        if not n > 0:
+            continue
+        if symmetric:
+            half = 0.5 * (n - rest_lengths[m]) / n * v
+            neurons[m] -= half
+            neurons[p] += half
+        else:
             neurons[m] = neurons[p] + v * (rest_lengths[m] / n)
 
 
@@ -134,12 +141,13 @@ def present(neurons, x, eps, sigma, lpm) -> int:
     return b
 
 
-def adapt(neurons, cloud, parents, rest_lengths, order, eps, sigma, lpm, max_iterations, tolerance, rng) -> int:
+def adapt(neurons, cloud, parents, rest_lengths, order, eps, sigma, lpm, max_iterations, tolerance, rng,
+          symmetric=False) -> int:
     if len(cloud) == 0:
         return 0
     for it in range(1, max_iterations + 1):
         before = neurons.copy()
-        preserve_lengths(neurons, parents, rest_lengths, order)
+        preserve_lengths(neurons, parents, rest_lengths, order, symmetric)
         for k in shuffled(len(cloud), rng):
             present(neurons, cloud[k], eps, sigma, lpm)
         if np.linalg.norm(neurons - before, axis=1).max() < tolerance:
@@ -147,7 +155,8 @@ def adapt(neurons, cloud, parents, rest_lengths, order, eps, sigma, lpm, max_ite
     return max_iterations
 
 
-def label(model, points, epsilon=0.049, sigma=0.03, lpm=0.4, max_iterations=50, tolerance=1e-4, seed=0):
+def label(model, points, epsilon=0.049, sigma=0.03, lpm=0.4, max_iterations=50, tolerance=1e-4, seed=0,
+          symmetric_lengths=False):
     """Returns (labels (F,P) int32, confidence (F,P), positions (F,M,3), iterations (F,))."""
     points = np.asarray(points, dtype=np.float32)
     rest = np.asarray(model.rest, dtype=np.float64)
@@ -163,7 +172,7 @@ def label(model, points, epsilon=0.049, sigma=0.03, lpm=0.4, max_iterations=50, 
     for f in range(F):
         cloud = points[f][present_mask[f]].astype(np.float64)
         iterations[f] = adapt(neurons, cloud, parents, lengths, order, epsilon, sigma, lpm, max_iterations,
-                              tolerance, frame_stream(seed, f))
+                              tolerance, frame_stream(seed, f), symmetric_lengths)
         positions[f] = neurons
         for s in np.flatnonzero(present_mask[f]):
             d2 = np.sum((neurons - points[f, s].astype(np.float64)) ** 2, axis=1)

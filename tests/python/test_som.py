@@ -55,6 +55,7 @@ def case(request):
 def test_params_defaults_keywords_and_repr():
     p = _core.SomParams()
     assert (p.epsilon, p.sigma, p.lpm, p.max_iterations, p.tolerance) == (0.049, 0.03, 0.4, 50, 1e-4)
+    assert p.symmetric_lengths is False  # the paper's length step unless asked
     q = _core.SomParams(epsilon=0.1, max_iterations=7)
     assert q.epsilon == 0.1 and q.max_iterations == 7 and q.sigma == 0.03
     q.lpm = 0.25
@@ -81,6 +82,15 @@ def test_labeling_matches_numpy_point_for_point(case):
     np.testing.assert_allclose(got.positions, positions, atol=1e-5)
     np.testing.assert_array_equal(got.labels, labels)
     np.testing.assert_allclose(got.confidence, conf, atol=1e-5)
+
+
+def test_symmetric_length_option_matches_numpy(case):
+    model, pts, seed = case
+    got = _core.som_label(model, pts, _core.SomParams(max_iterations=10, symmetric_lengths=True), seed=seed)
+    labels, _, positions, iterations = ref.label(model, pts, max_iterations=10, seed=seed, symmetric_lengths=True)
+    np.testing.assert_array_equal(got.iterations, iterations)
+    np.testing.assert_allclose(got.positions, positions, atol=1e-5)
+    np.testing.assert_array_equal(got.labels, labels)
 
 
 def test_random_stream_matches_numpy():
@@ -163,6 +173,12 @@ def test_progress_is_reported_and_can_cancel():
     calls = []
     _core.som_label(model, pts, progress=lambda d, t: calls.append((d, t)))
     assert calls[0] == (0, 5) and calls[-1] == (5, 5)
+
+    def broken(done, total):
+        raise KeyError("from the callback")
+
+    with pytest.raises(KeyError, match="from the callback"):
+        _core.som_label(model, pts, progress=broken)
     with pytest.raises(mocaplabel.Cancelled):
         _core.som_label(model, pts, progress=lambda d, t: d < 2)
     grid_calls = []

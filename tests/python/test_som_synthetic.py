@@ -2,7 +2,9 @@
 every point of the ~20-marker set. Measured findings (see the som section of
 README.md): it holds at 120 Hz; at 60 Hz the feet outrun the map (about 96 %),
 and an occluded marker whose children stay visible pins them to its stale
-neuron, which the method has no way to undo."""
+neuron, which the paper's length step has no way to undo. The symmetric length
+step (an option, not the paper's) removes that cause: then short occlusions
+while walking are labeled completely on both marker sets."""
 
 import numpy as np
 import pytest
@@ -12,10 +14,10 @@ from mocaplabel import _core, scenarios, scoring, synthetic
 RATE = 120.0
 
 
-def labeled_share(take, truth, seed):
+def labeled_share(take, truth, seed, **params):
     rng = np.random.default_rng(seed)
     raw = scenarios.make_raw(truth, rng)
-    lab = _core.som_label(take.model, raw.points, _core.SomParams(), seed=seed)
+    lab = _core.som_label(take.model, raw.points, _core.SomParams(**params), seed=seed)
     present = np.isfinite(raw.points).all(axis=2)
     return scoring.score(lab.labels, raw.truth_labels, present).marker_accuracy
 
@@ -46,3 +48,12 @@ def test_paper_set_short_occlusions_while_walking_are_labeled_completely():
     take = synthetic.make_take("paper", frames=int(5 * RATE), rate=RATE, tpose_frames=int(RATE / 2), seed=0)
     truth = scenarios.random_gaps(take.truth, 0.01, 1, 2, rng=np.random.default_rng(0))
     assert labeled_share(take, truth, 0) == 1.0
+
+
+@pytest.mark.parametrize("markers", ["paper", "full"])
+def test_symmetric_length_step_labels_short_occlusions_while_walking(markers):
+    # The same occlusions as above: with the hidden marker's neuron dragged along
+    # by its children, nothing is lost (the cause of the failure above).
+    take = synthetic.make_take(markers, frames=int(5 * RATE), rate=RATE, tpose_frames=int(RATE / 2), seed=0)
+    truth = scenarios.random_gaps(take.truth, 0.01, 1, 2, rng=np.random.default_rng(0))
+    assert labeled_share(take, truth, 0, symmetric_lengths=True) == 1.0

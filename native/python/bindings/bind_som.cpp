@@ -17,7 +17,8 @@ namespace {
 std::string repr(const SomParams& p) {
   std::ostringstream s;
   s << "SomParams(epsilon=" << p.epsilon << ", sigma=" << p.sigma << ", lpm=" << p.lpm
-    << ", max_iterations=" << p.max_iterations << ", tolerance=" << p.tolerance << ")";
+    << ", max_iterations=" << p.max_iterations << ", tolerance=" << p.tolerance
+    << ", symmetric_lengths=" << (p.symmetric_lengths ? "True" : "False") << ")";
   return s.str();
 }
 
@@ -28,7 +29,7 @@ Positions present_rows(const FloatArray& cloud) {
   return frame_cloud(one, 0);
 }
 
-std::vector<double> finite_list(const std::vector<double>& v, const char* what) {
+std::vector<double> non_empty(const std::vector<double>& v, const char* what) {
   if (v.empty()) throw InvalidArgument(std::string(what) + " must not be empty");
   return v;
 }
@@ -39,12 +40,13 @@ void define_som(py::module_& m) {
   py::class_<SomParams>(m, "SomParams",
                         "Parameters of the SOM labeler. Defaults: the paper's optimum epsilon 0.049, sigma 0.03 m, "
                         "lpm 0.4; at most 50 iterations per frame, converged when no neuron moves 1e-4 m or more.")
-      .def(py::init([](double epsilon, double sigma, double lpm, int max_iterations, double tolerance) {
-             return SomParams{epsilon, sigma, lpm, max_iterations, tolerance};
+      .def(py::init([](double epsilon, double sigma, double lpm, int max_iterations, double tolerance,
+                       bool symmetric_lengths) {
+             return SomParams{epsilon, sigma, lpm, max_iterations, tolerance, symmetric_lengths};
            }),
            py::arg("epsilon") = SomParams{}.epsilon, py::arg("sigma") = SomParams{}.sigma,
            py::arg("lpm") = SomParams{}.lpm, py::arg("max_iterations") = SomParams{}.max_iterations,
-           py::arg("tolerance") = SomParams{}.tolerance,
+           py::arg("tolerance") = SomParams{}.tolerance, py::arg("symmetric_lengths") = false,
            "Values are checked when used (som_label raises ValueError on bad ones).")
       .def_readwrite("epsilon", &SomParams::epsilon, "Learning rate of the winning neuron, in (0, 1].")
       .def_readwrite("sigma", &SomParams::sigma,
@@ -54,6 +56,9 @@ void define_som(py::module_& m) {
                      "Cap on adaptation iterations per frame (max_n of the error metric), >= 1.")
       .def_readwrite("tolerance", &SomParams::tolerance,
                      "Metres: a frame has converged when no neuron moved this much in one iteration.")
+      .def_readwrite("symmetric_lengths", &SomParams::symmetric_lengths,
+                     "Not in the paper, off by default: the length step moves parent and child half way each, so "
+                     "visible markers drag the neuron of a hidden parent along.")
       .def("validate", &SomParams::validate, "Raises ValueError naming the first bad value.")
       .def("__repr__", &repr);
 
@@ -127,8 +132,8 @@ void define_som(py::module_& m) {
         SomGrid g;
         {
           py::gil_scoped_release release;
-          g = som_grid_search(model, view, finite_list(epsilons, "epsilons"), finite_list(sigmas, "sigmas"),
-                              finite_list(lpms, "lpms"), base, seed, fn);
+          g = som_grid_search(model, view, non_empty(epsilons, "epsilons"), non_empty(sigmas, "sigmas"),
+                              non_empty(lpms, "lpms"), base, seed, fn);
         }
         const auto shape = std::vector<py::ssize_t>{static_cast<py::ssize_t>(epsilons.size()),
                                                     static_cast<py::ssize_t>(sigmas.size()),

@@ -49,12 +49,13 @@ class SomParams:
     confidence scale), lpm (others' rate / epsilon), max_iterations per frame,
     tolerance (metres of the largest neuron move that counts as converged)."""
     def __init__(self, epsilon: float = 0.049, sigma: float = 0.03, lpm: float = 0.4,
-                 max_iterations: int = 50, tolerance: float = 1e-4) -> None: ...
+                 max_iterations: int = 50, tolerance: float = 1e-4, symmetric_lengths: bool = False) -> None: ...
     epsilon: float
     sigma: float
     lpm: float
     max_iterations: int
     tolerance: float
+    symmetric_lengths: bool  # not in the paper: the length step moves parent and child half way each
     def validate(self) -> None: ...
 
 def som_label(model: SkeletonModel, points: npt.ArrayLike, params: SomParams = ...,

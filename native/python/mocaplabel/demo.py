@@ -20,9 +20,12 @@ from .labeling import label_points
 RATE = 120.0     # frames per second of the demo takes
 SECONDS = 4.0    # half a second of T-pose, then walking
 
-# The labeling methods the demo runs, by labeling.label_points name, with
-# their parameters; the robust labeler adds ("robust", {}) here.
-METHODS = [("som", {})]
+# (shown name, labeling.label_points method, parameters) of each labeler the
+# demo runs; the robust labeler adds ("robust", "robust", {}) here.
+METHODS = [
+    ("som", "som", {}),
+    ("som sym", "som", {"symmetric_lengths": True}),  # not the paper's length step: see README
+]
 
 
 def _takes():
@@ -41,16 +44,16 @@ def _takes():
 def main(argv=None) -> int:
     print(f"Mocap Labeler demo: a synthetic figure in a T-pose, then walking and waving "
           f"({SECONDS:g} s at {RATE:g} Hz, points shuffled)")
-    print(f"{'take':<28}{'method':<8}{'markers right':>15}{'frames all right':>18}{'seconds':>9}")
+    print(f"{'take':<28}{'method':<10}{'markers right':>15}{'frames all right':>18}{'seconds':>9}")
     for title, take, truth in _takes():
         raw = scenarios.make_raw(truth, np.random.default_rng(0))
         present = np.isfinite(raw.points).all(axis=2)
-        for method, params in METHODS:
+        for shown, method, params in METHODS:
             start = time.perf_counter()
             labeling = label_points(take.model, raw.points, method=method, params=params, up_axis=take.up_axis)
             seconds = time.perf_counter() - start
             s = scoring.score(labeling.labels, raw.truth_labels, present, markers=take.markerset.marker_count)
-            print(f"{title:<28}{method:<8}{100 * s.marker_accuracy:>14.2f}%{100 * s.frame_accuracy:>17.1f}%"
+            print(f"{title:<28}{shown:<10}{100 * s.marker_accuracy:>14.2f}%{100 * s.frame_accuracy:>17.1f}%"
                   f"{seconds:>9.2f}")
     return 0
 

@@ -19,13 +19,20 @@ SomTree::SomTree(const SkeletonModel& model)
   std::stable_sort(root_to_leaves.begin(), root_to_leaves.end(), [&](int a, int b) { return depth[a] < depth[b]; });
 }
 
-void preserve_segment_lengths(Positions& neurons, const SomTree& tree) {
+void preserve_segment_lengths(Positions& neurons, const SomTree& tree, bool symmetric) {
   for (int m : tree.root_to_leaves) {
     const int p = tree.parents[m];
     if (p < 0) continue;
     const Eigen::RowVector3d along = neurons.row(m) - neurons.row(p);
     const double length = along.norm();
-    if (length > 0.0) neurons.row(m) = neurons.row(p) + along * (tree.rest_lengths[m] / length);
+    if (!(length > 0.0)) continue;
+    if (!symmetric) {
+      neurons.row(m) = neurons.row(p) + along * (tree.rest_lengths[m] / length);
+      continue;
+    }
+    const Eigen::RowVector3d half = 0.5 * (length - tree.rest_lengths[m]) / length * along;
+    neurons.row(m) -= half;
+    neurons.row(p) += half;
   }
 }
 
@@ -58,7 +65,7 @@ int adapt_frame(Positions& neurons, const Positions& cloud, const SomTree& tree,
   std::vector<Index> order(static_cast<size_t>(cloud.rows()));
   for (int iteration = 1; iteration <= params.max_iterations; ++iteration) {
     const Positions before = neurons;
-    preserve_segment_lengths(neurons, tree);
+    preserve_segment_lengths(neurons, tree, params.symmetric_lengths);
     // Every iteration shuffles the points afresh, starting from slot order.
     std::iota(order.begin(), order.end(), Index{0});
     shuffle(order, rng);

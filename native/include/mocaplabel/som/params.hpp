@@ -11,6 +11,10 @@ struct SomParams {
   double lpm = 0.4;         // learning rate of the other neurons, as a multiple of epsilon
   int max_iterations = 50;  // cap on adaptation iterations per frame (max_n of Eq. 2)
   double tolerance = 1e-4;  // metres: a frame has converged when no neuron moved more in an iteration
+  // Not in the paper (off by default): the length step moves parent and child
+  // half way each instead of the child alone, so visible children drag a hidden
+  // parent along (see preserve_segment_lengths).
+  bool symmetric_lengths = false;
 
   // Throws InvalidArgument naming the first bad value: epsilon in (0, 1],
   // sigma > 0, lpm in [0, 1], max_iterations >= 1, tolerance >= 0, all finite.

@@ -26,8 +26,11 @@ struct SomTree {
 
 // Pulls every neuron back to its rest distance from its parent neuron, root to
 // leaves, along the current direction parent -> neuron (a neuron sitting
-// exactly on its parent has no direction and stays).
-void preserve_segment_lengths(Positions& neurons, const SomTree& tree);
+// exactly on its parent has no direction and stays). The paper moves the child
+// only; with symmetric, parent and child each move half the correction (a
+// position-based-dynamics step), so a neuron whose marker is hidden is pulled
+// along by its children's neurons instead of pinning them where it was left.
+void preserve_segment_lengths(Positions& neurons, const SomTree& tree, bool symmetric = false);
 
 // Index of the neuron nearest to x (the lowest index on a tie).
 int nearest_neuron(const Positions& neurons, const Eigen::Vector3d& x);
