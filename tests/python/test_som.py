@@ -164,6 +164,12 @@ def test_grid_search_shape_argmin_and_cells():
     lab = _core.som_label(model, pts, _core.SomParams(epsilon=eps[1], sigma=sig[0], lpm=lpm[2], max_iterations=15),
                           seed=2)
     assert errors[1, 0, 2] == pytest.approx(_core.som_error(lab, pts, 15)[1], rel=1e-12)
+    sym, _ = _core.som_grid_search(model, pts, [0.049], [0.02], [0.8], max_iterations=15, symmetric_lengths=True,
+                                   seed=2)
+    lab = _core.som_label(model, pts, _core.SomParams(epsilon=0.049, sigma=0.02, lpm=0.8, max_iterations=15,
+                                                      symmetric_lengths=True), seed=2)
+    assert sym[0, 0, 0] == pytest.approx(_core.som_error(lab, pts, 15)[1], rel=1e-12)
+    assert sym[0, 0, 0] != pytest.approx(errors[1, 0, 2], rel=1e-9)
 
 
 def test_progress_is_reported_and_can_cancel():

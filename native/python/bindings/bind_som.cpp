@@ -123,12 +123,13 @@ void define_som(py::module_& m) {
       "som_grid_search",
       [](const SkeletonModel& model, const FloatArray& points, const std::vector<double>& epsilons,
          const std::vector<double>& sigmas, const std::vector<double>& lpms, int max_iterations, double tolerance,
-         std::uint64_t seed, const py::object& progress) {
+         bool symmetric_lengths, std::uint64_t seed, const py::object& progress) {
         const PointFrames view = point_frames(points);
         ProgressFn fn = progress_callback(progress);
         SomParams base;
         base.max_iterations = max_iterations;
         base.tolerance = tolerance;
+        base.symmetric_lengths = symmetric_lengths;
         SomGrid g;
         {
           py::gil_scoped_release release;
@@ -143,9 +144,10 @@ void define_som(py::module_& m) {
       },
       py::arg("model"), py::arg("points"), py::arg("epsilons"), py::arg("sigmas"), py::arg("lpms"),
       py::arg("max_iterations") = SomParams{}.max_iterations, py::arg("tolerance") = SomParams{}.tolerance,
-      py::arg("seed") = 0, py::arg("progress") = py::none(),
+      py::arg("symmetric_lengths") = false, py::arg("seed") = 0, py::arg("progress") = py::none(),
       "The error surface of the paper's Figure 1: labels the take (som_label, same seed) once per (epsilon, "
-      "sigma, lpm) of the three lists and scores each run with som_error's mean.\n"
+      "sigma, lpm) of the three lists (max_iterations, tolerance and symmetric_lengths as in SomParams) and "
+      "scores each run with som_error's mean.\n"
       "points: (frames, slots, 3) float32 metres, NaN for empty slots. progress(done, total) counts frames over "
       "all runs; False cancels (Cancelled).\n"
       "Returns (errors (len(epsilons), len(sigmas), len(lpms)) float64, (epsilon, sigma, lpm) with the smallest "

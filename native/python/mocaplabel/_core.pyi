@@ -64,8 +64,8 @@ def som_initialise(model: SkeletonModel, cloud: npt.ArrayLike) -> np.ndarray: ..
 def som_error(labeling: Labeling, points: npt.ArrayLike,
               max_iterations: int = 50) -> tuple[np.ndarray, float]: ...  # per frame (F,) float64, mean
 def som_grid_search(model: SkeletonModel, points: npt.ArrayLike, epsilons: list[float], sigmas: list[float],
-                    lpms: list[float], max_iterations: int = 50, tolerance: float = 1e-4, seed: int = 0,
-                    progress: Progress = None) -> tuple[np.ndarray, tuple[float, float, float]]: ...
+                    lpms: list[float], max_iterations: int = 50, tolerance: float = 1e-4,
+                    symmetric_lengths: bool = False, seed: int = 0, progress: Progress = None) -> tuple[np.ndarray, tuple[float, float, float]]: ...
 
 # --- io ---------------------------------------------------------------------
 
