@@ -9,6 +9,7 @@
 
 #include "mocaplabel/core/errors.hpp"
 #include "mocaplabel/som/error_metric.hpp"
+#include "mocaplabel/som/grid_search.hpp"
 #include "mocaplabel/som/som_labeler.hpp"
 #include "test_som_models.hpp"
 

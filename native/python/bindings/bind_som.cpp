@@ -8,6 +8,7 @@
 
 #include "bindings.hpp"
 #include "mocaplabel/som/error_metric.hpp"
+#include "mocaplabel/som/grid_search.hpp"
 #include "mocaplabel/som/pca_init.hpp"
 #include "mocaplabel/som/som_labeler.hpp"
 
