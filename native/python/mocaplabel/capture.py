@@ -62,3 +62,15 @@ class Capture:
             return self.labels.index(label)
         except ValueError:
             raise KeyError(label) from None
+
+    def columns_of(self, names) -> list[int]:
+        """Column index of each name, in the order given; ValueError names every missing one."""
+        columns, missing = [], []
+        for name in names:
+            try:
+                columns.append(self.column(name))
+            except KeyError:
+                missing.append(name)
+        if missing:
+            raise ValueError(f"the capture has no trajectory for: {', '.join(missing)}")
+        return columns

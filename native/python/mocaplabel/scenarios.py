@@ -50,14 +50,7 @@ def truth_from_capture(capture: Capture, markerset: MarkerSet) -> np.ndarray:
     A sample with any non-finite coordinate becomes all NaN. ValueError names
     the markers the capture has no column for.
     """
-    columns, missing = [], []
-    for name in markerset.marker_names:
-        try:
-            columns.append(capture.column(name))
-        except KeyError:
-            missing.append(name)
-    if missing:
-        raise ValueError(f"the capture has no trajectory for: {', '.join(missing)}")
+    columns = capture.columns_of(markerset.marker_names)
     truth = capture.points[:, columns, :].astype(np.float32)
     truth[~_present(truth)] = np.nan
     return truth

@@ -17,15 +17,10 @@ def model_from_capture(markers: MarkerSet, capture: Capture) -> SkeletonModel:
     own median over the frames it is seen. ValueError names markers the
     capture lacks or never sees.
     """
-    columns = []
-    absent = []
-    for name in markers.marker_names:
-        try:
-            columns.append(capture.column(name))
-        except KeyError:
-            absent.append(name)
-    if absent:
-        raise ValueError(f"the template capture has no trajectory for: {', '.join(absent)}")
+    try:
+        columns = capture.columns_of(markers.marker_names)
+    except ValueError as e:
+        raise ValueError(f"the template: {e}") from None
     pts = capture.points[:, columns, :].astype(np.float64)
     seen = np.isfinite(pts).all(axis=2)
     never = [markers.marker_names[i] for i in np.flatnonzero(~seen.any(axis=0))]
