@@ -14,7 +14,9 @@ labels, shuffles each frame's points and cuts trajectories into fragments at eve
     rot90/180/270  the whole take turned about the up axis
     other     the template is the *other* subject's static trial
 
-The template is the same subject's static trial except in "other". Printed per take, scenario
+The template is the same subject's static trial except in "other". "som*" is the SOM given a
+perfect start: its model is the take's own first frame (the true positions), which the paper's
+method needs and the static trials cannot give (it starts in the model's pose). Printed per take, scenario
 and method: the share of visible marker samples labeled right, the share of frames with every
 label right, the share of ghost points that took a label, for "arm" the share of the arm's
 samples right from its 5th frame back on, and the seconds taken. The most frequent confusions
@@ -80,6 +82,16 @@ def make_scenario(name, truth, capture, markerset, rng):
     return truth, None, None
 
 
+def first_frame_model(markerset, perturbed, truth, template):
+    """The take's own first frame as the model (a perfect start for the SOM); markers hidden in
+    it are taken from the unperturbed truth, then from the template."""
+    from mocaplabel import _core
+
+    rest = np.where(np.isfinite(perturbed[0]), perturbed[0], truth[0]).astype(np.float64)
+    rest = np.where(np.isfinite(rest), rest, template.rest)
+    return _core.SkeletonModel(markerset, rest)
+
+
 def arm_after(labels, raw, arm, back):
     """Share of the arm markers' samples labeled right from the arm's 5th frame back on."""
     window = slice(back + 4, None)
@@ -101,7 +113,7 @@ def confusions(labels, raw, names, top=4):
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--data", type=pathlib.Path, default=DEFAULT_DATA)
-    parser.add_argument("--methods", default="robust,som")
+    parser.add_argument("--methods", default="robust,som,som*")
     parser.add_argument("--scenarios", default=",".join(SCENARIOS))
     args = parser.parse_args(argv)
     folder = args.data / "opensim"
@@ -127,7 +139,8 @@ def main(argv=None) -> int:
             for method in methods:
                 start = time.perf_counter()
                 try:
-                    lab = labeling.label_points(model, raw.points, method=method, fragments=raw.fragments,
+                    use = first_frame_model(markerset, perturbed, truth, model) if method == "som*" else model
+                    lab = labeling.label_points(use, raw.points, method=method.rstrip("*"), fragments=raw.fragments,
                                                 up_axis=capture.up_axis)
                 except (AttributeError, NotImplementedError) as e:  # a method not built into this module
                     print(f"{motion[:-4]:<22}{name:<9}{method:<8}  n/a ({e})")

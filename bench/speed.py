@@ -5,13 +5,19 @@
 Each implementation is one row of IMPLEMENTATIONS: a name and the labeling
 call. Every row labels the same frames (a T-pose second, then walking; the
 NumPy reading is slow, so the default take is short) and prints frames per
-second and its speed relative to the first row.
+second and its speed relative to the first row. The robust labeler starts once per take and
+then tracks, so a few hundred frames say little about its speed: it is also timed on a long
+120 Hz take (--long-frames), in a child process that reports its peak memory beyond the take.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
+import multiprocessing
 import pathlib
+import resource
+import tempfile
 import sys
 import time
 
@@ -29,21 +35,74 @@ def som_cpp(model, points, seed):
     _core.som_label(model, points, _core.SomParams(), seed=seed)
 
 
+def robust(model, points, seed):
+    _core.robust_label(model, points, None, _core.RobustParams(), up_axis=2)
+
+
 def som_numpy(model, points, seed):
     som_reference.label(model, points, seed=seed)
 
 
-# (name, call(model, points, seed)); the robust labeler adds its row here.
+# (name, call(model, points, seed)).
 IMPLEMENTATIONS = [
     ("som (C++)", som_cpp),
+    ("robust (C++)", robust),
     ("som (NumPy reading)", som_numpy),
 ]
+
+
+def _rss_bytes() -> int:
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * resource.getpagesize()
+
+
+def _peak_rss_bytes() -> int:
+    with open("/proc/self/status") as f:
+        for line in f:
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1]) * 1024
+    return 0
+
+
+def _long_take_child(path: str, queue) -> None:
+    """Runs in a fresh process that only loads the take, so its peak memory is the labeler's."""
+    points = np.load(path)
+    model = synthetic.skeleton_model("full")
+    before = _rss_bytes()
+    with open("/proc/self/clear_refs", "w") as f:  # reset the peak-RSS mark (VmHWM)
+        f.write("5")
+    start = time.perf_counter()
+    _core.robust_label(model, points, None, _core.RobustParams(), up_axis=2)
+    seconds = time.perf_counter() - start
+    queue.put((points.shape, seconds, max(0, _peak_rss_bytes() - before), points.nbytes))
+
+
+def long_take(frames: int, seed: int) -> None:
+    """The robust labeler's throughput on a long 120 Hz take, and its extra peak memory."""
+    take = synthetic.make_take("full", frames=frames, rate=120.0, seed=seed)
+    raw = scenarios.make_raw(take.truth, np.random.default_rng(seed))
+    with tempfile.TemporaryDirectory() as folder:
+        path = os.path.join(folder, "points.npy")
+        np.save(path, raw.points)
+        del take, raw
+        ctx = multiprocessing.get_context("spawn")
+        queue = ctx.Queue()
+        child = ctx.Process(target=_long_take_child, args=(path, queue))
+        child.start()
+        shape, seconds, extra, take_bytes = queue.get()
+        child.join()
+    fps = shape[0] / seconds
+    print(f"robust (C++) on a long take: {shape[0]} frames x {shape[1]} points at 120 Hz: {seconds:.2f} s, "
+          f"{fps:.0f} frames/s (a 1-hour 120 Hz take: {432000 / fps:.1f} s); peak memory above the take "
+          f"{extra / 2**20:.0f} MiB = {extra / take_bytes:.2f} x the take's points ({take_bytes / 2**20:.0f} MiB)")
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=180, help="frames of the take (60 of them T-pose)")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--long-frames", type=int, default=36000,
+                        help="frames of the long take the robust labeler is also timed on (0: skip)")
     args = parser.parse_args(argv)
 
     take = synthetic.make_take("full", frames=args.frames, seed=args.seed)
@@ -59,6 +118,8 @@ def main(argv=None) -> int:
         fps = args.frames / seconds
         first = first or fps
         print(f"{name:<24}{args.frames:>8}{seconds:>10.3f}{fps:>12.1f}{fps / first:>10.3g}")
+    if args.long_frames > 0:
+        long_take(args.long_frames, args.seed)
     return 0
 
 

@@ -21,8 +21,9 @@ RATE = 120.0     # frames per second of the demo takes
 SECONDS = 4.0    # half a second of T-pose, then walking
 
 # (shown name, labeling.label_points method, parameters) of each labeler the
-# demo runs; the robust labeler adds ("robust", "robust", {}) here.
+# demo runs.
 METHODS = [
+    ("robust", "robust", {}),
     ("som", "som", {}),
     ("som sym", "som", {"symmetric_lengths": True}),  # not the paper's length step: see README
 ]
