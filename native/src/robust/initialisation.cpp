@@ -155,13 +155,22 @@ Eigen::MatrixX3d fit_segments(const BodyModel& body, const RigidTransform& whole
       const Eigen::Vector3d pivot = point_of[pivot_marker] >= 0 ? Eigen::Vector3d(points.row(point_of[pivot_marker]).transpose())
                                                                 : parent.apply(rest.row(pivot_marker).transpose());
       // Rank the orientations by a cheap nearest-point cost, refine the best few.
+      // A mild prior for small turns from the template's pose keeps a segment
+      // from taking a neighbour's points when both fit (the head swung onto
+      // the arm about a shoulder marker): a half-turn costs half a gate^2 per
+      // marker, less than one marker left unmatched.
+      const double g2 = gate * gate;
+      auto turn_cost = [&](const Eigen::Matrix3d& relative) {
+        const double angle = Eigen::AngleAxisd(relative).angle() / kPi;
+        return 0.5 * g2 * angle * angle * static_cast<double>(own.size());
+      };
       std::vector<std::pair<double, size_t>> ranked;
       const auto& rotations = limb_rotations();
       for (size_t r = 0; r < rotations.size(); ++r) {
         RigidTransform t = parent;
         t.rotation = rotations[r] * parent.rotation;
         t.translation = pivot - t.scale * (t.rotation * rest.row(pivot_marker).transpose());
-        ranked.push_back({fitter.nearest_cost(t, own), r});
+        ranked.push_back({fitter.nearest_cost(t, own) + turn_cost(rotations[r]), r});
       }
       const size_t keep = std::min<size_t>(3, ranked.size());
       std::partial_sort(ranked.begin(), ranked.begin() + static_cast<long>(keep), ranked.end());
@@ -172,6 +181,7 @@ Eigen::MatrixX3d fit_segments(const BodyModel& body, const RigidTransform& whole
         t.translation = pivot - t.scale * (t.rotation * rest.row(pivot_marker).transpose());
         double c = 0.0;
         t = fitter.refine(t, own, pivot_marker, &pivot, &c);
+        c += turn_cost(t.rotation * parent.rotation.transpose());
         if (c < best) best = c, pose[f] = t;
       }
     }
