@@ -114,6 +114,9 @@ class SegmentFitter {
       pose = t;
     }
     *cost = assign(pose, own, gate_, rows);
+    // The segment must stay on its joint: the parent's marker counts like one of its own.
+    if (pivot)
+      *cost += std::min(gate_ * gate_, (pose.apply(rest_.row(pivot_marker).transpose()) - *pivot).squaredNorm());
     return pose;
   }
 
