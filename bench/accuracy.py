@@ -18,8 +18,9 @@ The template is the same subject's static trial except in "other". "som*" is the
 perfect start: its model is the take's own first frame (the true positions), which the paper's
 method needs and the static trials cannot give (it starts in the model's pose). Printed per take, scenario
 and method: the share of visible marker samples labeled right, the share of frames with every
-label right, the share of ghost points that took a label, for "arm" the share of the arm's
-samples right from its 5th frame back on, and the seconds taken. The most frequent confusions
+label right, the share of marker samples labeled with a marker of the right segment ("segment
+right": tells exchanges inside a segment from worse errors), the share of ghost points that took a
+label, for "arm" the share of the arm's samples right from its 5th frame back on, and the seconds. The most frequent confusions
 of each robust run follow (they show what is left, e.g. a pair labeled the other way round).
 Exits 0 and says so when the data folder is absent.
 """
@@ -102,6 +103,15 @@ def arm_after(labels, raw, arm, back):
     return float((labels[window][mine] == truth[mine]).mean())
 
 
+def segment_right(labels, raw, markerset):
+    """Share of marker samples labeled with some marker of their own segment."""
+    seg = np.asarray(markerset.marker_segments)
+    truth = raw.truth_labels
+    mine = truth >= 0
+    ok = (labels[mine] >= 0) & (seg[np.maximum(labels[mine], 0)] == seg[truth[mine]])
+    return float(ok.mean()) if mine.any() else float("nan")
+
+
 def confusions(labels, raw, names, top=4):
     present = np.isfinite(raw.points).all(axis=2)
     wrong = present & (labels != raw.truth_labels)
@@ -124,7 +134,7 @@ def main(argv=None) -> int:
     names = list(markerset.marker_names)
     methods = [m for m in args.methods.split(",") if m]
     print(f"{'take':<22}{'scenario':<9}{'method':<8}{'markers right':>14}{'frames right':>13}"
-          f"{'ghosts labeled':>15}{'arm from 5th':>13}{'seconds':>9}")
+          f"{'segment right':>14}{'ghosts labeled':>15}{'arm from 5th':>13}{'seconds':>9}")
     for motion, same, other in TAKES:
         capture = read(folder / motion)
         truth = scenarios.truth_from_capture(capture, markerset)
@@ -150,7 +160,7 @@ def main(argv=None) -> int:
                 ghost = f"{s.ghost_labeled_share:.4f}" if s.ghost_points else "-"
                 after = f"{arm_after(lab.labels, raw, *arm):.4f}" if arm else "-"
                 print(f"{motion[:-4]:<22}{name:<9}{method:<8}{s.marker_accuracy:>14.4f}{s.frame_accuracy:>13.4f}"
-                      f"{ghost:>15}{after:>13}{seconds:>9.2f}")
+                      f"{segment_right(lab.labels, raw, markerset):>14.4f}{ghost:>15}{after:>13}{seconds:>9.2f}")
                 if method == "robust" and s.marker_correct < s.marker_points:
                     print(f"{'':<39}most confused: {confusions(lab.labels, raw, names)}")
             sys.stdout.flush()

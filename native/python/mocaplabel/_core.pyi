@@ -92,3 +92,24 @@ def write_exr(path: str, points: npt.ArrayLike, labels: list[str], rate: float, 
               descriptions: list[str] = ...) -> None: ...
 
 # --- robust -----------------------------------------------------------------
+class RobustParams:
+    """Tunables of the robust labeler; distances are fractions of the template's height."""
+    def __init__(self) -> None: ...
+    keep_positions: bool     # keep (frames, markers, 3) positions (default False)
+    track_gate: float        # bound of the per-track gate around the prediction (0.06)
+    fill_gate: float         # gate around a rigid-fit prediction; init residual scale (0.05)
+    length_tolerance: float  # tolerance on marker-to-marker distances (0.012) ...
+    length_slack: float      # ... plus this share of the distance, x3 across a joint (0.08)
+    confirm_frames: int      # frames a structure-only find must last (10)
+    init_candidates: int     # start frames tried (6)
+    reinit_share: float      # re-initialise below this share of markers labeled (0.5)
+    backward_pass: bool      # second sweep the other way, merged (True)
+    refine_geometry: bool    # measure the subject's geometry between sweeps (True)
+    fragment_vote: bool      # one label per fragment unless it swapped (True)
+    min_confidence: float    # drop labels below this confidence (0.0)
+
+def robust_label(model: SkeletonModel, points: npt.ArrayLike, fragments: Optional[npt.ArrayLike],
+                 params: RobustParams, up_axis: int = 2, progress: Progress = None) -> Labeling:
+    """points (frames, points, 3) float32 metres NaN-padded; fragments (frames, points) int32 or None;
+    up_axis 0/1/2. Releases the GIL; raises ValueError on bad input, Cancelled when progress says stop."""
+    ...
