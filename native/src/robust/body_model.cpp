@@ -59,6 +59,14 @@ BodyModel::BodyModel(const SkeletonModel& model) : rest_(model.rest()) {
   }
 
   build_neighbours();
+  adjacent_.assign(fit_sets_.size(), {});
+  for (size_t c = 0; c < fit_sets_.size(); ++c) {
+    if (static_cast<int>(fit_sets_[c].markers.size()) == fit_sets_[c].own) continue;
+    const int p = fit_set_of_marker_[static_cast<size_t>(fit_sets_[c].markers.back())];
+    if (p < 0) continue;
+    adjacent_[c].push_back(static_cast<size_t>(p));
+    adjacent_[static_cast<size_t>(p)].push_back(c);
+  }
 
   // Depth of each segment below its root, counting only segments with markers.
   const auto& seg_parent = model.marker_set().segment_parents();
@@ -126,6 +134,7 @@ void BodyModel::scale_shapes(double s) {
   }
   height_ *= s;
   spacing_ *= s;
+  scale_ *= s;
   build_neighbours();
 }
 

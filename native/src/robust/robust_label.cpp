@@ -137,6 +137,8 @@ Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const
     sweep(tracker, start.frame, take.frames - 1, 0, first, progress, done);
   }
   exchange_mirrored_labels(body, take, first.labels);
+  exchange_by_handedness(body, take, first.labels);
+  exchange_by_neighbours(body, take, first.labels, params.length_tolerance * body.height(), params.length_slack);
 
   if (params.backward_pass && take.frames > 1) {
     if (params.refine_geometry)

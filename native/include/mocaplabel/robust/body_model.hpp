@@ -64,6 +64,10 @@ class BodyModel {
   void set_geometry(size_t i, const Eigen::MatrixX3d& shape, const Eigen::MatrixXd& lengths);
   // Scales every reference shape (and length) by s: a template of another size.
   void scale_shapes(double s);
+  // The product of every scale_shapes factor: rest() times this is the subject's size.
+  double scale() const { return scale_; }
+  // Segments adjacent to fit set i (its parent's and its children's fit sets).
+  const std::vector<size_t>& adjacent_sets(size_t i) const { return adjacent_[i]; }
 
  private:
   void build_neighbours();
@@ -76,6 +80,8 @@ class BodyModel {
   Eigen::Vector3d long_axis_ = Eigen::Vector3d::UnitZ();
   double height_ = 1.0;
   double spacing_ = 0.05;
+  double scale_ = 1.0;
+  std::vector<std::vector<size_t>> adjacent_;
 };
 
 }  // namespace mocaplabel::robust
