@@ -151,3 +151,15 @@ def test_empty_and_tiny_takes(walk):
     assert empty.labels.shape == (0, 4)
     nothing = _core.robust_label(model, np.full((5, 3, 3), np.nan, np.float32), None, p)
     assert (nothing.labels == -1).all()
+
+
+def test_finds_the_body_again_after_most_markers_were_gone(walk):
+    keep = [0, 1, 2, 20, 30]  # a handful of markers stay through the blackout
+    gone = [m for m in range(walk.truth.shape[1]) if m not in keep]
+    truth = scenarios.remove_markers(walk.truth, gone, 100, 40)
+    raw = scenarios.make_raw(truth, np.random.default_rng(10))
+    for fragments in (True, False):
+        lab = label(walk.model, raw, fragments)
+        after = score_of(lab, raw, slice(145, None))
+        assert after.marker_accuracy >= 0.99, after.summary()
+        assert score_of(lab, raw).wrong_labels == 0

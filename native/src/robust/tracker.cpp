@@ -472,8 +472,11 @@ void Tracker::stage_structure(size_t set_index) {
 
 void Tracker::maybe_reinitialise() {
   const int n_markers = body_.marker_count();
+  // Count only labels carried by a track or a rigid fit: after a blackout,
+  // finds from distances alone may be many and still be a body put together
+  // wrongly.
   int labeled = 0;
-  for (int m = 0; m < n_markers; ++m) labeled += point_of_marker_[m] >= 0 ? 1 : 0;
+  for (int m = 0; m < n_markers; ++m) labeled += (point_of_marker_[m] >= 0 && !by_structure_[m]) ? 1 : 0;
   const double want = params_.reinit_share * n_markers;
   if (labeled >= want || static_cast<double>(frame_.size()) < want) return;
   const InitResult init = initialise_frame(templ_, frame_.xyz, up_, params_.fill_gate * templ_.height());
