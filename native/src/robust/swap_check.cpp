@@ -36,12 +36,48 @@ double residual(const Eigen::MatrixX3d& shape, const Eigen::MatrixX3d& seen) {
   return r;
 }
 
+
+double signed_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                     const Eigen::Vector3d& d) {
+  return (b - a).cross(c - a).dot(d - a);
+}
+
+void exchange_everywhere(Index cells, std::int32_t* labels, int a, int b) {
+  for (Index c = 0; c < cells; ++c) {
+    if (labels[c] == a) labels[c] = b;
+    else if (labels[c] == b) labels[c] = a;
+  }
+}
+
+
+// Marker -> slot of every sampled frame (at most kMaxSamples spread over the
+// take), built once per check instead of once per pair.
+struct Samples {
+  std::vector<Index> frames;
+  std::vector<std::vector<Index>> slots;
+
+  Samples(const PointFrames& take, const std::int32_t* labels, int n_markers) {
+    const Index stride = std::max<Index>(1, take.frames / kMaxSamples);
+    for (Index f = 0; f < take.frames; f += stride) {
+      std::vector<Index> slot_of(static_cast<size_t>(n_markers), -1);
+      for (Index s = 0; s < take.points; ++s) {
+        const std::int32_t m = labels[f * take.points + s];
+        if (m >= 0) slot_of[static_cast<size_t>(m)] = s;
+      }
+      frames.push_back(f);
+      slots.push_back(std::move(slot_of));
+    }
+  }
+  void exchange(int a, int b) {
+    for (auto& row : slots) std::swap(row[static_cast<size_t>(a)], row[static_cast<size_t>(b)]);
+  }
+};
+
 }  // namespace
 
 int exchange_mirrored_labels(const BodyModel& body, const PointFrames& take, std::int32_t* labels) {
   const int n_markers = body.marker_count();
-  const Index stride = std::max<Index>(1, take.frames / kMaxSamples);
-  std::vector<Index> slot_of(static_cast<size_t>(n_markers));
+  Samples samples(take, labels, n_markers);
   int exchanged = 0;
   for (const auto& set : body.fit_sets()) {
     // Three or more own markers: their own shape decides (the parent's
@@ -58,12 +94,9 @@ int exchange_mirrored_labels(const BodyModel& body, const PointFrames& take, std
     std::vector<std::vector<double>> lengths_seen;
     int complete = 0;
     Eigen::MatrixX3d seen(static_cast<Eigen::Index>(used), 3);
-    for (Index f = 0; f < take.frames; f += stride) {
-      std::fill(slot_of.begin(), slot_of.end(), -1);
-      for (Index s = 0; s < take.points; ++s) {
-        const std::int32_t m = labels[f * take.points + s];
-        if (m >= 0) slot_of[static_cast<size_t>(m)] = s;
-      }
+    for (size_t k = 0; k < samples.frames.size(); ++k) {
+      const Index f = samples.frames[k];
+      const auto& slot_of = samples.slots[k];
       bool all = true;
       for (size_t i = 0; i < used && all; ++i) {
         const Index s = slot_of[static_cast<size_t>(set.markers[i])];
@@ -105,36 +138,17 @@ int exchange_mirrored_labels(const BodyModel& body, const PointFrames& take, std
     }
     if (mismatch >= 0.5 * separation) continue;
     const int ma = set.markers[static_cast<size_t>(ia)], mb = set.markers[static_cast<size_t>(ib)];
-    const Index cells = take.frames * take.points;
-    for (Index c = 0; c < cells; ++c) {
-      if (labels[c] == ma) labels[c] = mb;
-      else if (labels[c] == mb) labels[c] = ma;
-    }
+    exchange_everywhere(take.frames * take.points, labels, ma, mb);
+    samples.exchange(ma, mb);
     ++exchanged;
   }
   return exchanged;
 }
 
-namespace {
-
-double signed_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-                     const Eigen::Vector3d& d) {
-  return (b - a).cross(c - a).dot(d - a);
-}
-
-void exchange_everywhere(Index cells, std::int32_t* labels, int a, int b) {
-  for (Index c = 0; c < cells; ++c) {
-    if (labels[c] == a) labels[c] = b;
-    else if (labels[c] == b) labels[c] = a;
-  }
-}
-
-}  // namespace
 
 int exchange_by_handedness(const BodyModel& body, const PointFrames& take, std::int32_t* labels) {
   const int n_markers = body.marker_count();
-  const Index stride = std::max<Index>(1, take.frames / kMaxSamples);
-  std::vector<Index> slot_of(static_cast<size_t>(n_markers));
+  Samples samples(take, labels, n_markers);
   int exchanged = 0;
   for (const auto& set : body.fit_sets()) {
     // Exactly three own markers and the parent's: larger sets are handled by
@@ -149,17 +163,14 @@ int exchange_by_handedness(const BodyModel& body, const PointFrames& take, std::
     if (std::abs(v0) < 0.02 * size * size * size) continue;
     int seen = 0, flipped = 0;
     Eigen::MatrixX3d x(4, 3);
-    for (Index f = 0; f < take.frames; f += stride) {
-      std::fill(slot_of.begin(), slot_of.end(), -1);
-      for (Index s = 0; s < take.points; ++s) {
-        const std::int32_t m = labels[f * take.points + s];
-        if (m >= 0) slot_of[static_cast<size_t>(m)] = s;
-      }
+    for (size_t k = 0; k < samples.frames.size(); ++k) {
+      const Index f = samples.frames[k];
+      const auto& slot_of = samples.slots[k];
       bool all = true;
-      for (Eigen::Index k = 0; k < 4 && all; ++k) {
-        const Index s = slot_of[static_cast<size_t>(set.markers[static_cast<size_t>(k)])];
+      for (Eigen::Index r = 0; r < 4 && all; ++r) {
+        const Index s = slot_of[static_cast<size_t>(set.markers[static_cast<size_t>(r)])];
         if (s < 0) all = false;
-        else x.row(k) = take.at(f, s).transpose();
+        else x.row(r) = take.at(f, s).transpose();
       }
       if (!all) continue;
       ++seen;
@@ -174,19 +185,16 @@ int exchange_by_handedness(const BodyModel& body, const PointFrames& take, std::
     for (int i = 0; i < 3; ++i)
       for (int j = i + 1; j < 3; ++j) {
         double total = 0.0;
-        for (Index f = 0; f < take.frames; f += stride) {
-          std::fill(slot_of.begin(), slot_of.end(), -1);
-          for (Index s = 0; s < take.points; ++s) {
-            const std::int32_t m = labels[f * take.points + s];
-            if (m >= 0) slot_of[static_cast<size_t>(m)] = s;
-          }
+        for (size_t k = 0; k < samples.frames.size(); ++k) {
+          const Index f = samples.frames[k];
+          const auto& slot_of = samples.slots[k];
           Eigen::MatrixX3d own(3, 3);
           bool all = true;
-          for (int k = 0; k < 3 && all; ++k) {
-            const int src = k == i ? j : (k == j ? i : k);
+          for (int r = 0; r < 3 && all; ++r) {
+            const int src = r == i ? j : (r == j ? i : r);
             const Index s = slot_of[static_cast<size_t>(set.markers[static_cast<size_t>(src)])];
             if (s < 0) all = false;
-            else own.row(k) = take.at(f, s).transpose();
+            else own.row(r) = take.at(f, s).transpose();
           }
           if (all) total += residual(ref.topRows(3), own);
         }
@@ -194,6 +202,7 @@ int exchange_by_handedness(const BodyModel& body, const PointFrames& take, std::
       }
     if (ba < 0) continue;
     exchange_everywhere(take.frames * take.points, labels, ba, bb);
+    samples.exchange(ba, bb);
     ++exchanged;
   }
   return exchanged;
@@ -202,10 +211,9 @@ int exchange_by_handedness(const BodyModel& body, const PointFrames& take, std::
 int exchange_by_neighbours(const BodyModel& body, const PointFrames& take, std::int32_t* labels, double tolerance,
                            double slack) {
   const int n_markers = body.marker_count();
-  const Index stride = std::max<Index>(1, take.frames / kMaxSamples);
+  Samples samples(take, labels, n_markers);
   const auto& sets = body.fit_sets();
   const Eigen::MatrixX3d rest = body.rest() * body.scale();
-  std::vector<Index> slot_of(static_cast<size_t>(n_markers));
   int exchanged = 0;
   for (size_t si = 0; si < sets.size(); ++si) {
     const auto& set = sets[si];
@@ -220,7 +228,8 @@ int exchange_by_neighbours(const BodyModel& body, const PointFrames& take, std::
     for (int i = 0; i < set.own; ++i) refs.push_back({set.markers[static_cast<size_t>(i)], false});
     for (size_t adj : body.adjacent_sets(si))
       for (int i = 0; i < sets[adj].own; ++i) refs.push_back({sets[adj].markers[static_cast<size_t>(i)], true});
-    auto error_at = [&](int m, const Eigen::Vector3d& x, int skip, Index f, int* used) {
+    auto error_at = [&](const std::vector<Index>& slot_of, int m, const Eigen::Vector3d& x, int skip, Index f,
+                        int* used) {
       double e = 0.0;
       for (const auto& r : refs) {
         const Index s = slot_of[static_cast<size_t>(r.marker)];
@@ -237,18 +246,15 @@ int exchange_by_neighbours(const BodyModel& body, const PointFrames& take, std::
       for (int j = i + 1; j < set.own; ++j) {
         const int a = set.markers[static_cast<size_t>(i)], b = set.markers[static_cast<size_t>(j)];
         int both = 0, votes = 0;
-        for (Index f = 0; f < take.frames; f += stride) {
-          std::fill(slot_of.begin(), slot_of.end(), -1);
-          for (Index s = 0; s < take.points; ++s) {
-            const std::int32_t m = labels[f * take.points + s];
-            if (m >= 0) slot_of[static_cast<size_t>(m)] = s;
-          }
+        for (size_t k = 0; k < samples.frames.size(); ++k) {
+          const Index f = samples.frames[k];
+          const auto& slot_of = samples.slots[k];
           const Index sa = slot_of[static_cast<size_t>(a)], sb = slot_of[static_cast<size_t>(b)];
           if (sa < 0 || sb < 0) continue;
           const Eigen::Vector3d xa = take.at(f, sa), xb = take.at(f, sb);
           int used = 0, unused = 0;
-          const double now = error_at(a, xa, b, f, &used) + error_at(b, xb, a, f, &used);
-          const double swapped = error_at(a, xb, b, f, &unused) + error_at(b, xa, a, f, &unused);
+          const double now = error_at(slot_of, a, xa, b, f, &used) + error_at(slot_of, b, xb, a, f, &used);
+          const double swapped = error_at(slot_of, a, xb, b, f, &unused) + error_at(slot_of, b, xa, a, f, &unused);
           if (used == 0) continue;
           ++both;
           // Clearly broken now (a quarter of the tolerance squared per distance
@@ -256,11 +262,8 @@ int exchange_by_neighbours(const BodyModel& body, const PointFrames& take, std::
           if (now > 0.25 * static_cast<double>(used) && swapped < kNeighbourRatio * now) ++votes;
         }
         if (both == 0 || votes < kMajority * both) continue;
-        const Index cells = take.frames * take.points;
-        for (Index c = 0; c < cells; ++c) {
-          if (labels[c] == a) labels[c] = b;
-          else if (labels[c] == b) labels[c] = a;
-        }
+        exchange_everywhere(take.frames * take.points, labels, a, b);
+        samples.exchange(a, b);
         ++exchanged;
       }
   }

@@ -142,8 +142,11 @@ void Tracker::stage_predicted(Index t, int dir) {
     predicted_[m] = s.has_vel ? Eigen::Vector3d(s.pos + s.vel) : s.pos;
     rows.push_back(m);
   }
-  std::vector<std::int32_t> here(point_fragment_);
-  std::sort(here.begin(), here.end());
+  here_.clear();
+  if (fragments_) {
+    here_ = point_fragment_;
+    std::sort(here_.begin(), here_.end());
+  }
   const double floor_gate = 0.5 * body_.marker_spacing();
   for (int m : rows) {
     const auto& s = state_[m];
@@ -154,7 +157,7 @@ void Tracker::stage_predicted(Index t, int dir) {
     const double g2 = gate * gate;
     // The marker's trajectory ended: it is more likely hidden than moved
     // onto another trajectory's point, so that costs four times more.
-    const bool ended = fragments_ && s.fragment >= 0 && !std::binary_search(here.begin(), here.end(), s.fragment);
+    const bool ended = fragments_ && s.fragment >= 0 && !std::binary_search(here_.begin(), here_.end(), s.fragment);
     for (Index i = 0; i < frame_.size(); ++i) {
       double d2 = (frame_.xyz.row(i).transpose() - predicted_[m]).squaredNorm() / g2;
       // A point continuing the fragment this marker had is likely the same
@@ -172,59 +175,63 @@ void Tracker::assign_components(const std::vector<int>& rows, int stage) {
   if (edges_.empty()) return;
   const int n_markers = body_.marker_count();
   const int n_points = static_cast<int>(frame_.size());
-  uf_.resize(static_cast<size_t>(n_markers + n_points));
-  for (size_t i = 0; i < uf_.size(); ++i) uf_[i] = static_cast<int>(i);
+  const size_t nodes = static_cast<size_t>(n_markers + n_points);
+  uf_.resize(nodes);
+  for (size_t i = 0; i < nodes; ++i) uf_[i] = static_cast<int>(i);
   for (const auto& e : edges_) {
-    const int a = find_root(uf_, e.marker), b = find_root(uf_, n_markers + e.point);
-    if (a != b) uf_[a] = b;
+    const int ra = find_root(uf_, e.marker), rb = find_root(uf_, n_markers + e.point);
+    if (ra != rb) uf_[ra] = rb;
   }
   const float stage_weight = stage == 0 ? 1.0f : 0.9f;
-  // Group edges by component root; most components are one marker and one point.
-  std::vector<int> roots;
-  roots.reserve(rows.size());
-  for (int m : rows) roots.push_back(find_root(uf_, m));
+  // Bucket edges by component in one pass; most components are one marker
+  // with one point and need no matrix at all.
+  comp_of_root_.assign(nodes, -1);
+  comp_edges_.clear();
+  for (size_t e = 0; e < edges_.size(); ++e) {
+    const int root = find_root(uf_, edges_[e].marker);
+    int& c = comp_of_root_[static_cast<size_t>(root)];
+    if (c < 0) {
+      c = static_cast<int>(comp_edges_.size());
+      comp_edges_.emplace_back();
+    }
+    comp_edges_[static_cast<size_t>(c)].push_back(static_cast<int>(e));
+  }
   std::vector<int> comp_rows, comp_cols;
-  std::vector<char> done(static_cast<size_t>(n_markers + n_points), 0);
-  for (size_t r = 0; r < rows.size(); ++r) {
-    const int root = roots[r];
-    if (done[static_cast<size_t>(root)]) continue;
-    done[static_cast<size_t>(root)] = 1;
+  for (const auto& list : comp_edges_) {
+    if (list.size() == 1) {  // one marker, one point
+      const Edge& e = edges_[static_cast<size_t>(list[0])];
+      point_of_marker_[e.marker] = e.point;
+      marker_of_point_[static_cast<size_t>(e.point)] = e.marker;
+      conf_[e.marker] = stage_weight * match_confidence(e.cost);
+      continue;
+    }
     comp_rows.clear();
     comp_cols.clear();
-    for (size_t q = r; q < rows.size(); ++q)
-      if (roots[q] == root) comp_rows.push_back(rows[q]);
-    for (const auto& e : edges_)
-      if (find_root(uf_, e.marker) == root &&
-          std::find(comp_cols.begin(), comp_cols.end(), e.point) == comp_cols.end())
-        comp_cols.push_back(e.point);
-    if (comp_cols.empty()) continue;
-    if (comp_rows.size() == 1 && comp_cols.size() == 1) {
-      for (const auto& e : edges_)
-        if (e.marker == comp_rows[0]) {
-          point_of_marker_[e.marker] = e.point;
-          marker_of_point_[static_cast<size_t>(e.point)] = e.marker;
-          conf_[e.marker] = stage_weight * match_confidence(e.cost);
-        }
-      continue;
+    for (int ei : list) {
+      const Edge& e = edges_[static_cast<size_t>(ei)];
+      if (std::find(comp_rows.begin(), comp_rows.end(), e.marker) == comp_rows.end()) comp_rows.push_back(e.marker);
+      if (std::find(comp_cols.begin(), comp_cols.end(), e.point) == comp_cols.end()) comp_cols.push_back(e.point);
     }
     Eigen::MatrixXd cost = Eigen::MatrixXd::Constant(static_cast<Eigen::Index>(comp_rows.size()),
                                                      static_cast<Eigen::Index>(comp_cols.size()), 2.0);
-    for (const auto& e : edges_) {
-      auto ri = std::find(comp_rows.begin(), comp_rows.end(), e.marker);
-      if (ri == comp_rows.end()) continue;
-      auto ci = std::find(comp_cols.begin(), comp_cols.end(), e.point);
-      cost(ri - comp_rows.begin(), ci - comp_cols.begin()) = e.cost;
+    for (int ei : list) {
+      const Edge& e = edges_[static_cast<size_t>(ei)];
+      const auto ri = std::find(comp_rows.begin(), comp_rows.end(), e.marker) - comp_rows.begin();
+      const auto ci = std::find(comp_cols.begin(), comp_cols.end(), e.point) - comp_cols.begin();
+      cost(ri, ci) = e.cost;
     }
     const auto a = solve_assignment(cost, 1.0);
+    const bool contested = comp_rows.size() > 1 || comp_cols.size() > 1;
     for (size_t i = 0; i < comp_rows.size(); ++i) {
       if (a[i] < 0) continue;
       const int m = comp_rows[i], p = comp_cols[static_cast<size_t>(a[i])];
       point_of_marker_[m] = p;
       marker_of_point_[static_cast<size_t>(p)] = m;
       // A contested match is less sure than an uncontested one.
-      conf_[m] = stage_weight * 0.9f * match_confidence(cost(static_cast<Eigen::Index>(i), a[i]));
+      conf_[m] = stage_weight * (contested ? 0.9f : 1.0f) * match_confidence(cost(static_cast<Eigen::Index>(i), a[i]));
     }
   }
+  (void)rows;
 }
 
 void Tracker::stage_rigid_fill(size_t set_index) {
@@ -274,6 +281,7 @@ void Tracker::stage_rigid_fill(size_t set_index) {
     conf_[static_cast<size_t>(m)] = 0.0f;
   }
 }
+
 
 void Tracker::verify_segment(size_t set_index, Index t, int dir) {
   const FitSet& set = body_.fit_sets()[set_index];

@@ -121,6 +121,9 @@ class Tracker {
   std::vector<Edge> edges_;
   std::vector<Eigen::Vector3d> predicted_;
   std::vector<int> uf_;
+  std::vector<int> comp_of_root_;
+  std::vector<std::vector<int>> comp_edges_;
+  std::vector<std::int32_t> here_;  // fragments present this frame, sorted
   int reinits_ = 0;
   Index t_ = 0;  // frame being labeled
   bool check_exchanges_ = false;
