@@ -1,0 +1,21 @@
+// Constants and helpers shared by the tracker's source files (private).
+#pragma once
+
+#include <cmath>
+
+#include "mocaplabel/core/point_frames.hpp"
+
+namespace mocaplabel::robust::tracker_detail {
+
+// An exchange of two labels is undone when it cuts the segment's shape
+// residual to this share (far below what noise could do).
+constexpr double kExchangeRatio = 0.15;
+
+// How long a hidden marker's own track still says where it will reappear.
+constexpr Index kRecentFrames = 10;
+
+// Confidence of a match at normalised cost d^2 / gate^2: a Gaussian whose
+// sigma is a third of the gate.
+inline float match_confidence(double cost) { return static_cast<float>(std::exp(-4.5 * cost)); }
+
+}  // namespace mocaplabel::robust::tracker_detail
