@@ -7,6 +7,7 @@
 
 #include "mocaplabel/core/errors.hpp"
 #include "mocaplabel/robust/body_model.hpp"
+#include "mocaplabel/robust/chirality_check.hpp"
 #include "mocaplabel/robust/fragment_vote.hpp"
 #include "mocaplabel/robust/frame_points.hpp"
 #include "mocaplabel/robust/initialisation.hpp"
@@ -139,6 +140,7 @@ Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const
   exchange_mirrored_labels(body, take, first.labels);
   exchange_by_handedness(body, take, first.labels);
   exchange_by_neighbours(body, take, first.labels, params.length_tolerance * body.height(), params.length_slack);
+  exchange_by_chirality(body, take, first.labels);
 
   if (params.backward_pass && take.frames > 1) {
     if (params.refine_geometry)

@@ -7,11 +7,14 @@
 #include <vector>
 
 #include "mocaplabel/robust/rigid_fit.hpp"
+#include "robust/label_samples.hpp"
 
 namespace mocaplabel::robust {
 namespace {
 
-constexpr Index kMaxSamples = 600;
+using label_samples::exchange_everywhere;
+using label_samples::Samples;
+
 // A frame votes for an exchange when it cuts the residual to a small part
 // (a template of another subject fits either way about as badly); the
 // exchange needs the votes of most sampled frames where the set is complete.
@@ -41,37 +44,6 @@ double signed_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const E
                      const Eigen::Vector3d& d) {
   return (b - a).cross(c - a).dot(d - a);
 }
-
-void exchange_everywhere(Index cells, std::int32_t* labels, int a, int b) {
-  for (Index c = 0; c < cells; ++c) {
-    if (labels[c] == a) labels[c] = b;
-    else if (labels[c] == b) labels[c] = a;
-  }
-}
-
-
-// Marker -> slot of every sampled frame (at most kMaxSamples spread over the
-// take), built once per check instead of once per pair.
-struct Samples {
-  std::vector<Index> frames;
-  std::vector<std::vector<Index>> slots;
-
-  Samples(const PointFrames& take, const std::int32_t* labels, int n_markers) {
-    const Index stride = std::max<Index>(1, take.frames / kMaxSamples);
-    for (Index f = 0; f < take.frames; f += stride) {
-      std::vector<Index> slot_of(static_cast<size_t>(n_markers), -1);
-      for (Index s = 0; s < take.points; ++s) {
-        const std::int32_t m = labels[f * take.points + s];
-        if (m >= 0) slot_of[static_cast<size_t>(m)] = s;
-      }
-      frames.push_back(f);
-      slots.push_back(std::move(slot_of));
-    }
-  }
-  void exchange(int a, int b) {
-    for (auto& row : slots) std::swap(row[static_cast<size_t>(a)], row[static_cast<size_t>(b)]);
-  }
-};
 
 }  // namespace
 
