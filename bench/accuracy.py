@@ -14,7 +14,15 @@ labels, shuffles each frame's points and cuts trajectories into fragments at eve
     rot90/180/270  the whole take turned about the up axis
     other     the template is the *other* subject's static trial
 
-The template is the same subject's static trial except in "other". "som*" is the SOM given a
+Each scenario runs with two templates (column "template"):
+
+    static    the same subject's static trial (in scenario "other": the other subject's)
+    own       the take's own labels: one labeled frame of the take itself (the fullest, as a lab
+              labeling one frame or a previous labeled trial of the same session would give);
+              markers that frame lacks are placed from the static trial, fitted rigidly onto it
+
+so the table tells what the labeling convention costs (a static trial whose labels name a pair
+the other way round from the take's) from what the labeler costs. "som*" is the SOM given a
 perfect start: its model is the take's own first frame (the true positions), which the paper's
 method needs and the static trials cannot give (it starts in the model's pose). Printed per take, scenario
 and method: the share of visible marker samples labeled right, the share of frames with every
@@ -93,6 +101,26 @@ def first_frame_model(markerset, perturbed, truth, template):
     return _core.SkeletonModel(markerset, rest)
 
 
+def own_labels_model(markerset, truth, static):
+    """Template "own": the take's fullest labeled frame (the first of the fullest); a marker it
+    lacks (subject02_running never sees L.Bicep) comes from the static template, moved onto the
+    frame by the rigid fit (Kabsch) of the markers both have."""
+    from mocaplabel import _core
+
+    seen = np.isfinite(truth).all(axis=2)
+    frame = int(np.argmax(seen.sum(axis=1)))
+    rest = truth[frame].astype(np.float64)
+    have = seen[frame]
+    if not have.all():
+        src, dst = np.asarray(static.rest, dtype=np.float64)[have], rest[have]
+        cs, cd = src.mean(axis=0), dst.mean(axis=0)
+        u, _, vt = np.linalg.svd((src - cs).T @ (dst - cd))
+        d = np.sign(np.linalg.det(u @ vt))
+        rot = u @ np.diag([1.0, 1.0, d]) @ vt  # row vectors: x @ rot
+        rest[~have] = (np.asarray(static.rest, dtype=np.float64)[~have] - cs) @ rot + cd
+    return _core.SkeletonModel(markerset, rest)
+
+
 def arm_after(labels, raw, arm, back):
     """Share of the arm markers' samples labeled right from the arm's 5th frame back on."""
     window = slice(back + 4, None)
@@ -120,11 +148,32 @@ def confusions(labels, raw, names, top=4):
     return ", ".join(f"{name(t)}->{name(l)} {n}" for (t, l), n in pairs.most_common(top))
 
 
+def run_one(motion, name, kind, method, model, markerset, perturbed, truth, raw, present, arm, capture, names):
+    """Labels one scenario's raw take with one method and template, prints its row."""
+    start = time.perf_counter()
+    try:
+        use = first_frame_model(markerset, perturbed, truth, model) if method == "som*" else model
+        lab = labeling.label_points(use, raw.points, method=method.rstrip("*"), fragments=raw.fragments,
+                                    up_axis=capture.up_axis)
+    except (AttributeError, NotImplementedError) as e:  # a method not built into this module
+        print(f"{motion[:-4]:<22}{name:<9}{kind:<9}{method:<8}  n/a ({e})")
+        return
+    seconds = time.perf_counter() - start
+    s = scoring.score(lab.labels, raw.truth_labels, present, len(names))
+    ghost = f"{s.ghost_labeled_share:.4f}" if s.ghost_points else "-"
+    after = f"{arm_after(lab.labels, raw, *arm):.4f}" if arm else "-"
+    print(f"{motion[:-4]:<22}{name:<9}{kind:<9}{method:<8}{s.marker_accuracy:>14.4f}{s.frame_accuracy:>13.4f}"
+          f"{segment_right(lab.labels, raw, markerset):>14.4f}{ghost:>15}{after:>13}{seconds:>9.2f}")
+    if method == "robust" and s.marker_correct < s.marker_points:
+        print(f"{'':<48}most confused: {confusions(lab.labels, raw, names)}")
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--data", type=pathlib.Path, default=DEFAULT_DATA)
     parser.add_argument("--methods", default="robust,som,som*")
     parser.add_argument("--scenarios", default=",".join(SCENARIOS))
+    parser.add_argument("--templates", default="static,own", help="static (the static trials), own (the take's labels)")
     args = parser.parse_args(argv)
     folder = args.data / "opensim"
     if not (folder / MARKERSET).is_file():
@@ -133,36 +182,29 @@ def main(argv=None) -> int:
     markerset = load_markerset(str(folder / MARKERSET))
     names = list(markerset.marker_names)
     methods = [m for m in args.methods.split(",") if m]
-    print(f"{'take':<22}{'scenario':<9}{'method':<8}{'markers right':>14}{'frames right':>13}"
+    kinds = [t for t in args.templates.split(",") if t]
+    print(f"{'take':<22}{'scenario':<9}{'template':<9}{'method':<8}{'markers right':>14}{'frames right':>13}"
           f"{'segment right':>14}{'ghosts labeled':>15}{'arm from 5th':>13}{'seconds':>9}")
     for motion, same, other in TAKES:
         capture = read(folder / motion)
         truth = scenarios.truth_from_capture(capture, markerset)
         templates = {"same": model_from_capture(markerset, read(folder / same)),
                      "other": model_from_capture(markerset, read(folder / other))}
+        templates["own"] = own_labels_model(markerset, truth, templates["same"])
         for k, name in enumerate(s for s in args.scenarios.split(",") if s):
             rng = np.random.default_rng(SEED + k)
             perturbed, ghosts, arm = make_scenario(name, truth, capture, markerset, rng)
             raw = scenarios.make_raw(perturbed, rng, ghosts=ghosts)
             present = np.isfinite(raw.points).all(axis=2)
-            model = templates["other" if name == "other" else "same"]
-            for method in methods:
-                start = time.perf_counter()
-                try:
-                    use = first_frame_model(markerset, perturbed, truth, model) if method == "som*" else model
-                    lab = labeling.label_points(use, raw.points, method=method.rstrip("*"), fragments=raw.fragments,
-                                                up_axis=capture.up_axis)
-                except (AttributeError, NotImplementedError) as e:  # a method not built into this module
-                    print(f"{motion[:-4]:<22}{name:<9}{method:<8}  n/a ({e})")
-                    continue
-                seconds = time.perf_counter() - start
-                s = scoring.score(lab.labels, raw.truth_labels, present, len(names))
-                ghost = f"{s.ghost_labeled_share:.4f}" if s.ghost_points else "-"
-                after = f"{arm_after(lab.labels, raw, *arm):.4f}" if arm else "-"
-                print(f"{motion[:-4]:<22}{name:<9}{method:<8}{s.marker_accuracy:>14.4f}{s.frame_accuracy:>13.4f}"
-                      f"{segment_right(lab.labels, raw, markerset):>14.4f}{ghost:>15}{after:>13}{seconds:>9.2f}")
-                if method == "robust" and s.marker_correct < s.marker_points:
-                    print(f"{'':<39}most confused: {confusions(lab.labels, raw, names)}")
+            runs = [("static", templates["other" if name == "other" else "same"])] if "static" in kinds else []
+            if "own" in kinds and name != "other":  # "other" is about the static trials only
+                runs.append(("own", templates["own"]))
+            for kind, model in runs:
+                for method in methods:
+                    if kind == "own" and method == "som*":  # som* starts from the take's frame anyway
+                        continue
+                    run_one(motion, name, kind, method, model, markerset, perturbed, truth, raw, present, arm,
+                            capture, names)
             sys.stdout.flush()
     return 0
 
