@@ -36,6 +36,9 @@ void define_robust(py::module_& m) {
                      "Second sweep in the other direction, merged with the first (default True).")
       .def_readwrite("refine_geometry", &RobustParams::refine_geometry,
                      "Measure the subject's own segment geometry after the first sweep (default True).")
+      .def_readwrite("mirror_check", &RobustParams::mirror_check,
+                     "Undo exchanges of two markers of a segment that mirror it, from the signs of the tetrahedra "
+                     "it spans with the markers around it in the template (default True).")
       .def_readwrite("fragment_vote", &RobustParams::fragment_vote,
                      "Give each fragment the label most of its length carries (default True).")
       .def_readwrite("min_confidence", &RobustParams::min_confidence,

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "mocaplabel/robust/rigid_fit.hpp"
 #include "robust/label_samples.hpp"
 
 namespace mocaplabel::robust {
@@ -21,6 +22,11 @@ constexpr double kMinFlatness = 0.1;
 // far from the template's pose can negate a few tetrahedra for a while,
 // never most of the take's frames.
 constexpr double kMirrorMajority = 0.75;
+// Where the segment's distances (its fit set's shape, any size) clearly
+// prefer the labels as they are, the distances decide: a template of
+// another build can turn the sign of a tetrahedron of small markers, not
+// several distances by this factor (the exchange checks' 1 / 0.15).
+constexpr double kDistanceVeto = 1.0 / 0.15;
 
 // Signed volume of (a, b, c, d) scaled to [-1, 1]; exchanging a and b
 // negates it exactly (the scale uses their midpoint).
@@ -61,30 +67,71 @@ std::vector<Tetrahedron> tetrahedra(const Eigen::MatrixX3d& rest, int a, int b, 
   return out;
 }
 
-// Share of the sampled frames (with a, b and some tetrahedron seen) whose
-// weighted vote says the pair is mirrored.
-double mirrored_share(const PointFrames& take, const Samples& samples, int a, int b,
-                      const std::vector<Tetrahedron>& tets) {
+struct Vote {
+  double mirrored_share = 0.0;  // of the frames whose weighted vote says mirrored
+  double agreement = 0.0;       // mean over frames of the vote over its maximum: 1 = the template's signs
+};
+
+// The tetrahedra of pair (a, b) vote per sampled frame (where a, b and some
+// tetrahedron are seen), weighted by the template's flatness.
+Vote vote(const PointFrames& take, const Samples& samples, int a, int b, const std::vector<Tetrahedron>& tets) {
   int seen = 0, mirrored = 0;
+  double agreement = 0.0;
   for (size_t k = 0; k < samples.frames.size(); ++k) {
     const Index f = samples.frames[k];
     const auto& slot_of = samples.slots[k];
     const Index sa = slot_of[static_cast<size_t>(a)], sb = slot_of[static_cast<size_t>(b)];
     if (sa < 0 || sb < 0) continue;
     const Eigen::Vector3d xa = take.at(f, sa), xb = take.at(f, sb);
-    double vote = 0.0;
-    bool any = false;
+    double v = 0.0, most = 0.0;
     for (const auto& t : tets) {
       const Index sc = slot_of[static_cast<size_t>(t.c)], sd = slot_of[static_cast<size_t>(t.d)];
       if (sc < 0 || sd < 0) continue;
-      vote += t.sign * flatness(xa, xb, take.at(f, sc), take.at(f, sd));
-      any = true;
+      v += t.sign * flatness(xa, xb, take.at(f, sc), take.at(f, sd));
+      most += t.sign * t.sign;
     }
-    if (!any) continue;
+    if (!(most > 0.0)) continue;
     ++seen;
-    if (vote < 0.0) ++mirrored;
+    if (v < 0.0) ++mirrored;
+    agreement += v / most;
   }
-  return seen == 0 ? 0.0 : static_cast<double>(mirrored) / seen;
+  if (seen == 0) return {};
+  return {static_cast<double>(mirrored) / seen, agreement / seen};
+}
+
+double shape_residual(const Eigen::MatrixX3d& shape, const Eigen::MatrixX3d& seen) {
+  const RigidTransform t = fit_rigid(shape, seen, {}, true);
+  double r = 0.0;
+  for (Eigen::Index k = 0; k < shape.rows(); ++k)
+    r += (t.apply(shape.row(k).transpose()) - seen.row(k).transpose()).squaredNorm();
+  return r;
+}
+
+// True when the fit set's shape fits the labels far better than with a and
+// b exchanged, summed over the sampled frames that see the whole set.
+bool distances_keep(const FitSet& set, const PointFrames& take, const Samples& samples, int a, int b) {
+  const Eigen::Index n = static_cast<Eigen::Index>(set.markers.size());
+  if (n < 3) return false;
+  Eigen::Index ia = -1, ib = -1;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (set.markers[static_cast<size_t>(i)] == a) ia = i;
+    if (set.markers[static_cast<size_t>(i)] == b) ib = i;
+  }
+  double now = 0.0, exchanged = 0.0;
+  Eigen::MatrixX3d seen(n, 3);
+  for (size_t k = 0; k < samples.frames.size(); ++k) {
+    bool all = true;
+    for (Eigen::Index i = 0; i < n && all; ++i) {
+      const Index s = samples.slots[k][static_cast<size_t>(set.markers[static_cast<size_t>(i)])];
+      if (s < 0) all = false;
+      else seen.row(i) = take.at(samples.frames[k], s).transpose();
+    }
+    if (!all) continue;
+    now += shape_residual(set.shape, seen);
+    seen.row(ia).swap(seen.row(ib));
+    exchanged += shape_residual(set.shape, seen);
+  }
+  return exchanged > kDistanceVeto * now;
 }
 
 }  // namespace
@@ -109,18 +156,30 @@ int exchange_by_chirality(const BodyModel& body, const PointFrames& take, std::i
         const int a = set.markers[static_cast<size_t>(i)], b = set.markers[static_cast<size_t>(j)];
         pairs.push_back({a, b, tetrahedra(rest, a, b, context)});
       }
-    // The most mirrored pair first, then again: after the right exchange no
-    // pair of the segment is mirrored any more. Each pair at most once, so
-    // the loop ends.
+    // How well the segment's signs agree with the template's, over its pairs.
+    auto agreement = [&]() {
+      double total = 0.0;
+      for (const auto& p : pairs)
+        if (!p.tets.empty()) total += vote(take, samples, p.a, p.b, p.tets).agreement;
+      return total;
+    };
+    // Of the pairs that look mirrored in most frames, the exchange after
+    // which the whole segment agrees best (in a symmetric segment one
+    // exchange makes other pairs look mirrored too); again until no exchange
+    // helps, each pair at most once, so the loop ends.
     for (size_t round = 0; round < pairs.size(); ++round) {
-      double best_share = 0.0;
+      double best_total = agreement();
       Pair* best = nullptr;
       for (auto& p : pairs) {
-        if (p.done || p.tets.empty()) continue;
-        const double share = mirrored_share(take, samples, p.a, p.b, p.tets);
-        if (share > best_share) best_share = share, best = &p;
+        if (p.done || p.tets.empty() || vote(take, samples, p.a, p.b, p.tets).mirrored_share < kMirrorMajority ||
+            distances_keep(set, take, samples, p.a, p.b))
+          continue;
+        samples.exchange(p.a, p.b);
+        const double total = agreement();
+        samples.exchange(p.a, p.b);
+        if (total > best_total) best_total = total, best = &p;
       }
-      if (best == nullptr || best_share < kMirrorMajority) break;
+      if (best == nullptr) break;
       exchange_everywhere(take.frames * take.points, labels, best->a, best->b);
       samples.exchange(best->a, best->b);
       best->done = true;

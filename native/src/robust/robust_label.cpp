@@ -140,7 +140,7 @@ Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const
   exchange_mirrored_labels(body, take, first.labels);
   exchange_by_handedness(body, take, first.labels);
   exchange_by_neighbours(body, take, first.labels, params.length_tolerance * body.height(), params.length_slack);
-  exchange_by_chirality(body, take, first.labels);
+  if (params.mirror_check) exchange_by_chirality(body, take, first.labels);
 
   if (params.backward_pass && take.frames > 1) {
     if (params.refine_geometry)

@@ -36,6 +36,10 @@ struct RobustParams {
   // sweep's confident frames before the second sweep (matters when the
   // template is another subject).
   bool refine_geometry = true;
+  // Undo exchanges of two markers of a segment that mirror it (the signs of
+  // the tetrahedra it spans with the markers around it, from the template),
+  // where the template's distances cannot decide (another subject).
+  bool mirror_check = true;
   // Give each fragment (trajectory id) the label most of its length carries.
   bool fragment_vote = true;
   // Labels with a confidence below this are dropped (-1).

@@ -1,0 +1,114 @@
+// The mirror (chirality) check on a small figure whose pelvis is symmetric:
+// two labels exchanged leave every distance as it was, only the signs of the
+// tetrahedra with the markers around the pelvis tell. The take is another
+// subject (10 % larger, each marker a centimetre off the template), seen in
+// random poses of the whole body.
+#include <cstdint>
+#include <random>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "mocaplabel/robust/body_model.hpp"
+#include "mocaplabel/robust/chirality_check.hpp"
+#include "mocaplabel/robust/swap_check.hpp"
+
+namespace mocaplabel::robust {
+namespace {
+
+// Z up, 1.8 m; the pelvis p1/p2 mirror each other about x = 0.
+SkeletonModel figure() {
+  MarkerSet set("fig", {"pelvis", "torso", "head", "thigh_l", "thigh_r", "arm_l", "arm_r"}, {-1, 0, 1, 0, 0, 1, 1},
+                {"p1", "p2", "p3", "t1", "t2", "t3", "h1", "h2", "h3", "tl1", "tl2", "tl3", "tr1", "tr2", "tr3", "al1",
+                 "al2", "ar1", "ar2"},
+                {0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4, 4, 5, 5, 6, 6});
+  Positions rest(19, 3);
+  rest << 0.12, 0.08, 1.0, -0.12, 0.08, 1.0, 0.0, -0.1, 1.05,  // pelvis
+      0.0, 0.1, 1.35, 0.18, -0.02, 1.45, -0.18, -0.02, 1.45,     // torso
+      0.07, 0.05, 1.7, -0.07, 0.05, 1.7, 0.0, -0.02, 1.8,        // head
+      -0.1, 0.06, 0.8, -0.14, 0.0, 0.6, -0.1, -0.06, 0.45,       // thigh_l
+      0.1, 0.06, 0.8, 0.14, 0.0, 0.62, 0.1, -0.05, 0.42,         // thigh_r
+      -0.25, 0.0, 1.25, -0.28, 0.04, 1.0,                        // arm_l
+      0.25, 0.0, 1.25, 0.28, 0.04, 1.0;                          // arm_r
+  return SkeletonModel(set, rest);
+}
+
+// frames x markers points, slot = marker: the other subject turned and moved
+// at random, with 2 mm of noise per coordinate.
+std::vector<float> another_subject_take(const SkeletonModel& model, int frames, std::mt19937& rng) {
+  std::normal_distribution<double> build(0.0, 0.01), noise(0.0, 0.002);
+  std::uniform_real_distribution<double> angle(-3.14159, 3.14159), tilt(-0.3, 0.3), place(-2.0, 2.0);
+  Eigen::MatrixX3d subject = model.rest() * 1.1;
+  for (Eigen::Index r = 0; r < subject.rows(); ++r)
+    for (int c = 0; c < 3; ++c) subject(r, c) += build(rng);
+  std::vector<float> xyz;
+  for (int f = 0; f < frames; ++f) {
+    const Eigen::Matrix3d rot = (Eigen::AngleAxisd(angle(rng), Eigen::Vector3d::UnitZ()) *
+                                 Eigen::AngleAxisd(tilt(rng), Eigen::Vector3d::UnitX()))
+                                    .toRotationMatrix();
+    const Eigen::Vector3d shift(place(rng), place(rng), 0.0);
+    for (Eigen::Index r = 0; r < subject.rows(); ++r) {
+      const Eigen::Vector3d x = rot * subject.row(r).transpose() + shift;
+      for (int c = 0; c < 3; ++c) xyz.push_back(static_cast<float>(x[c] + noise(rng)));
+    }
+  }
+  return xyz;
+}
+
+std::vector<std::int32_t> identity_labels(int frames, int markers) {
+  std::vector<std::int32_t> labels;
+  for (int f = 0; f < frames; ++f)
+    for (int m = 0; m < markers; ++m) labels.push_back(m);
+  return labels;
+}
+
+void exchange(std::vector<std::int32_t>& labels, int a, int b) {
+  for (auto& l : labels) l = l == a ? b : (l == b ? a : l);
+}
+
+TEST(RobustChirality, RightLabelsAreKept) {
+  const SkeletonModel model = figure();
+  const BodyModel body(model);
+  std::mt19937 rng(5);
+  const int frames = 40, markers = model.marker_count();
+  const std::vector<float> xyz = another_subject_take(model, frames, rng);
+  const PointFrames take{xyz.data(), frames, markers};
+  std::vector<std::int32_t> labels = identity_labels(frames, markers);
+  EXPECT_EQ(exchange_by_chirality(body, take, labels.data()), 0);
+  EXPECT_EQ(labels, identity_labels(frames, markers));
+}
+
+TEST(RobustChirality, MirroredSymmetricPelvisIsUndoneWhereDistancesCannot) {
+  const SkeletonModel model = figure();
+  const BodyModel body(model);
+  std::mt19937 rng(6);
+  const int frames = 40, markers = model.marker_count();
+  const std::vector<float> xyz = another_subject_take(model, frames, rng);
+  const PointFrames take{xyz.data(), frames, markers};
+  std::vector<std::int32_t> labels = identity_labels(frames, markers);
+  exchange(labels, 0, 1);  // p1 <-> p2
+  std::vector<std::int32_t> by_shape = labels;
+  EXPECT_EQ(exchange_mirrored_labels(body, take, by_shape.data()), 0);  // the shape is symmetric
+  EXPECT_EQ(exchange_by_chirality(body, take, labels.data()), 1);
+  EXPECT_EQ(labels, identity_labels(frames, markers));
+}
+
+TEST(RobustChirality, TwoMarkerLimbAndThreeMarkerSegmentsAreUndone) {
+  const SkeletonModel model = figure();
+  const BodyModel body(model);
+  std::mt19937 rng(7);
+  const int frames = 40, markers = model.marker_count();
+  const std::vector<float> xyz = another_subject_take(model, frames, rng);
+  const PointFrames take{xyz.data(), frames, markers};
+  for (const auto& [a, b] : std::vector<std::pair<int, int>>{{15, 16}, {6, 7}, {9, 10}, {4, 5}}) {
+    std::vector<std::int32_t> labels = identity_labels(frames, markers);
+    exchange(labels, a, b);
+    EXPECT_EQ(exchange_by_chirality(body, take, labels.data()), 1) << a << "<->" << b;
+    EXPECT_EQ(labels, identity_labels(frames, markers)) << a << "<->" << b;
+  }
+}
+
+}  // namespace
+}  // namespace mocaplabel::robust
