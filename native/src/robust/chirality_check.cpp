@@ -27,6 +27,13 @@ constexpr double kMirrorMajority = 0.75;
 // another build can turn the sign of a tetrahedron of small markers, not
 // several distances by this factor (the exchange checks' 1 / 0.15).
 constexpr double kDistanceVeto = 1.0 / 0.15;
+// Frame by frame: the few best-conditioned tetrahedra of a pair (cheap enough
+// for every frame), and a vote that must say mirrored by at least this share
+// of its largest value (a joint far from the template's pose moves some
+// tetrahedra through flat, seldom all of them the other way).
+constexpr size_t kFrameTetrahedra = 4;
+constexpr double kFrameMinFlatness = 0.3;
+constexpr double kFrameMirrored = 0.5;
 
 // Signed volume of (a, b, c, d) scaled to [-1, 1]; exchanging a and b
 // negates it exactly (the scale uses their midpoint).
@@ -187,6 +194,88 @@ int exchange_by_chirality(const BodyModel& body, const PointFrames& take, std::i
     }
   }
   return exchanged;
+}
+
+Index exchange_mirrored_frames(const BodyModel& body, const PointFrames& take, std::int32_t* labels) {
+  const Eigen::MatrixX3d& rest = body.rest();
+  const auto& sets = body.fit_sets();
+  struct Pair {
+    size_t set;
+    Eigen::Index ia, ib;
+    int a, b;
+    std::vector<Tetrahedron> tets;
+  };
+  std::vector<Pair> pairs;
+  for (size_t si = 0; si < sets.size(); ++si) {
+    const auto& set = sets[si];
+    if (set.own < 2 || set.markers.size() < 3) continue;
+    const std::vector<int> context = context_markers(body, si);
+    for (int i = 0; i < set.own; ++i)
+      for (int j = i + 1; j < set.own; ++j) {
+        const int a = set.markers[static_cast<size_t>(i)], b = set.markers[static_cast<size_t>(j)];
+        std::vector<Tetrahedron> tets = tetrahedra(rest, a, b, context);
+        std::sort(tets.begin(), tets.end(),
+                  [](const Tetrahedron& x, const Tetrahedron& y) { return std::abs(x.sign) > std::abs(y.sign); });
+        if (tets.size() > kFrameTetrahedra) tets.resize(kFrameTetrahedra);
+        tets.erase(std::remove_if(tets.begin(), tets.end(),
+                                  [](const Tetrahedron& t) { return std::abs(t.sign) < kFrameMinFlatness; }),
+                   tets.end());
+        if (!tets.empty()) pairs.push_back({si, i, j, a, b, std::move(tets)});
+      }
+  }
+  Index changed = 0;
+  std::vector<Index> slot_of(static_cast<size_t>(body.marker_count()));
+  for (Index f = 0; f < take.frames; ++f) {
+    std::int32_t* lab = labels + f * take.points;
+    std::fill(slot_of.begin(), slot_of.end(), -1);
+    for (Index s = 0; s < take.points; ++s)
+      if (lab[s] >= 0) slot_of[static_cast<size_t>(lab[s])] = s;
+    // Per segment the pair that looks most mirrored, at most one exchange
+    // per segment and frame (in a three-marker segment with one exchange the
+    // other pairs can look mirrored too, less so).
+    for (size_t k = 0; k < pairs.size();) {
+      size_t end = k;
+      const Pair* best = nullptr;
+      double best_vote = -kFrameMirrored;
+      for (; end < pairs.size() && pairs[end].set == pairs[k].set; ++end) {
+        const auto& p = pairs[end];
+        const Index sa = slot_of[static_cast<size_t>(p.a)], sb = slot_of[static_cast<size_t>(p.b)];
+        if (sa < 0 || sb < 0) continue;
+        const Eigen::Vector3d xa = take.at(f, sa), xb = take.at(f, sb);
+        double v = 0.0, most = 0.0;
+        for (const auto& t : p.tets) {
+          const Index sc = slot_of[static_cast<size_t>(t.c)], sd = slot_of[static_cast<size_t>(t.d)];
+          if (sc < 0 || sd < 0) continue;
+          v += t.sign * flatness(xa, xb, take.at(f, sc), take.at(f, sd));
+          most += t.sign * t.sign;
+        }
+        if (most > 0.0 && v / most < best_vote) best_vote = v / most, best = &p;
+      }
+      k = end;
+      if (best == nullptr) continue;
+      const Index sa = slot_of[static_cast<size_t>(best->a)], sb = slot_of[static_cast<size_t>(best->b)];
+      // Rare: only now the shape's verdict, over the fit set seen in this frame.
+      const auto& set = sets[best->set];
+      const Eigen::Index n = static_cast<Eigen::Index>(set.markers.size());
+      Eigen::MatrixX3d seen(n, 3);
+      bool all = true;
+      for (Eigen::Index i = 0; i < n && all; ++i) {
+        const Index s = slot_of[static_cast<size_t>(set.markers[static_cast<size_t>(i)])];
+        if (s < 0) all = false;
+        else seen.row(i) = take.at(f, s).transpose();
+      }
+      if (all) {
+        const double now = shape_residual(set.shape, seen);
+        seen.row(best->ia).swap(seen.row(best->ib));
+        if (shape_residual(set.shape, seen) > kDistanceVeto * now) continue;
+      }
+      lab[sa] = best->b;
+      lab[sb] = best->a;
+      std::swap(slot_of[static_cast<size_t>(best->a)], slot_of[static_cast<size_t>(best->b)]);
+      ++changed;
+    }
+  }
+  return changed;
 }
 
 }  // namespace mocaplabel::robust

@@ -157,6 +157,7 @@ Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const
     merge_sweeps(take.frames, take.points, n_markers, out.labels.data(), out.confidence.data(), labels2.data(),
                  conf2.data());
   }
+  if (params.mirror_check) exchange_mirrored_frames(body, take, out.labels.data());
   if (params.fragment_vote && fragments)
     vote_fragments(take.frames, take.points, n_markers, fragments, out.labels.data(), out.confidence.data());
 

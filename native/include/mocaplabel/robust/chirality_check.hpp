@@ -23,4 +23,11 @@ namespace mocaplabel::robust {
 // frames is exchanged over the take. Returns how many pairs were exchanged.
 int exchange_by_chirality(const BodyModel& body, const PointFrames& take, std::int32_t* labels);
 
+// The same frame by frame, for stretches where a pair was mirrored for a
+// while (a symmetric pelvis turned, a fast-turning hand): in every frame
+// each pair's best-conditioned tetrahedra vote; where they say clearly
+// mirrored and the segment's shape does not clearly prefer the labels, the
+// pair is exchanged in that frame. Returns how many frames changed.
+Index exchange_mirrored_frames(const BodyModel& body, const PointFrames& take, std::int32_t* labels);
+
 }  // namespace mocaplabel::robust
