@@ -110,5 +110,22 @@ TEST(RobustChirality, TwoMarkerLimbAndThreeMarkerSegmentsAreUndone) {
   }
 }
 
+TEST(RobustChirality, FramesWithAMirroredPairAreRepairedOthersKept) {
+  const SkeletonModel model = figure();
+  const BodyModel body(model);
+  std::mt19937 rng(8);
+  const int frames = 40, markers = model.marker_count();
+  const std::vector<float> xyz = another_subject_take(model, frames, rng);
+  const PointFrames take{xyz.data(), frames, markers};
+  std::vector<std::int32_t> labels = identity_labels(frames, markers);
+  EXPECT_EQ(exchange_mirrored_frames(body, take, labels.data()), 0);
+  // The symmetric pelvis mirrored in frames 10..19 and the two-marker arm in 25..29.
+  for (int f = 10; f < 20; ++f) std::swap(labels[static_cast<size_t>(f * markers)], labels[static_cast<size_t>(f * markers + 1)]);
+  for (int f = 25; f < 30; ++f)
+    std::swap(labels[static_cast<size_t>(f * markers + 15)], labels[static_cast<size_t>(f * markers + 16)]);
+  EXPECT_EQ(exchange_mirrored_frames(body, take, labels.data()), 15);
+  EXPECT_EQ(labels, identity_labels(frames, markers));
+}
+
 }  // namespace
 }  // namespace mocaplabel::robust
