@@ -30,7 +30,9 @@ label right, the share of marker samples labeled with a marker of the right segm
 right": tells exchanges inside a segment from worse errors), the share of ghost points that took a
 label, for "arm" the share of the arm's samples right from its 5th frame back on, and the seconds. The most frequent confusions
 of each robust run follow (they show what is left, e.g. a pair labeled the other way round).
-Exits 0 and says so when the data folder is absent.
+Last, unless --no-synthetic: the synthetic figure "everything at once" (a 5-minute 120 Hz walk
+with waving arms, 5 % gaps, 2 mm noise and 3 ghosts per frame, its own T-pose as the template),
+robust only: it needs no data folder. Exits 0 and says so when the data folder is absent.
 """
 
 from __future__ import annotations
@@ -168,16 +170,40 @@ def run_one(motion, name, kind, method, model, markerset, perturbed, truth, raw,
         print(f"{'':<48}most confused: {confusions(lab.labels, raw, names)}")
 
 
+def synthetic_everything(names_width=48):
+    """The robust labeler on the synthetic figure with every perturbation at once."""
+    from mocaplabel import synthetic
+
+    rng = np.random.default_rng(SEED)
+    take = synthetic.make_take("full", frames=36000, rate=120.0, seed=4)
+    truth = scenarios.random_gaps(scenarios.add_noise(take.truth, 0.002, rng), 0.05, 1, 10, rng=rng)
+    raw = scenarios.make_raw(truth, rng, ghosts=scenarios.make_ghosts(truth, 3.0, rng))
+    start = time.perf_counter()
+    lab = labeling.label_points(take.model, raw.points, fragments=raw.fragments, up_axis="Z")
+    seconds = time.perf_counter() - start
+    present = np.isfinite(raw.points).all(axis=2)
+    names = list(take.markerset.marker_names)
+    s = scoring.score(lab.labels, raw.truth_labels, present, len(names))
+    print(f"{'synthetic 5 min 120Hz':<22}{'all':<9}{'T-pose':<9}{'robust':<8}{s.marker_accuracy:>14.4f}"
+          f"{s.frame_accuracy:>13.4f}{segment_right(lab.labels, raw, take.markerset):>14.4f}"
+          f"{s.ghost_labeled_share:>15.4f}{'-':>13}{seconds:>9.2f}")
+    if s.marker_correct < s.marker_points:
+        print(f"{'':<{names_width}}most confused: {confusions(lab.labels, raw, names)}")
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--data", type=pathlib.Path, default=DEFAULT_DATA)
     parser.add_argument("--methods", default="robust,som,som*")
     parser.add_argument("--scenarios", default=",".join(SCENARIOS))
     parser.add_argument("--templates", default="static,own", help="static (the static trials), own (the take's labels)")
+    parser.add_argument("--no-synthetic", action="store_true", help="skip the synthetic everything-at-once take")
     args = parser.parse_args(argv)
     folder = args.data / "opensim"
     if not (folder / MARKERSET).is_file():
         print(f"no labeled takes at {folder}: nothing to measure")
+        if not args.no_synthetic and "robust" in args.methods.split(","):
+            synthetic_everything()
         return 0
     markerset = load_markerset(str(folder / MARKERSET))
     names = list(markerset.marker_names)
@@ -206,6 +232,8 @@ def main(argv=None) -> int:
                     run_one(motion, name, kind, method, model, markerset, perturbed, truth, raw, present, arm,
                             capture, names)
             sys.stdout.flush()
+    if not args.no_synthetic and "robust" in methods:
+        synthetic_everything()
     return 0
 
 
