@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 
 import mocaplabel
-from mocaplabel import _core
 from mocaplabel.io import read_capture, write_capture
 
 from io_fixtures import small_capture
@@ -86,11 +85,6 @@ def test_strip_writes_shuffled_fragments_and_a_key(tmp_path, shared_data):
         np.testing.assert_allclose(raw.points[f, k], orig.points[f, m], atol=1e-6)
 
 
-def needs_som():
-    if not hasattr(_core, "SomParams"):
-        pytest.skip("the SOM labeler has not landed in this build")
-
-
 def strip_and_label(tmp_path, shared_data, template):
     # The static trial's 8 virtual joint centres are not markers of the set (and
     # no raw capture holds them): the stripped copy keeps the set's 41 markers.
@@ -104,7 +98,6 @@ def strip_and_label(tmp_path, shared_data, template):
 
 
 def test_label_stripped_copy_back_with_its_own_template(tmp_path, shared_data):
-    needs_som()
     template = shared_data / "opensim" / "subject02_static.trc"
     r, accuracy = strip_and_label(tmp_path, shared_data, template)
     print(r.stdout)
@@ -117,26 +110,12 @@ def test_label_stripped_copy_back_with_its_own_template(tmp_path, shared_data):
 
 
 def test_label_with_another_subjects_template_prints_accuracy(tmp_path, shared_data):
-    needs_som()
     r, accuracy = strip_and_label(tmp_path, shared_data, shared_data / "opensim" / "subject01_static.trc")
     print(r.stdout)
     assert 0.0 <= accuracy <= 100.0
 
 
-def test_default_method_missing_from_the_build_is_a_clear_error(tmp_path):
-    if hasattr(_core, "RobustParams"):
-        pytest.skip("the robust labeler is in this build")
-    cap = small_capture()
-    write_capture(tmp_path / "in.c3d", cap)
-    (tmp_path / "set.json").write_text(json.dumps({"segments": {"s": None}, "markers": {"M0": "s"}}))
-    r = run("label", tmp_path / "in.c3d", "-o", tmp_path / "out.c3d", "--template", tmp_path / "in.c3d",
-            "--markerset", tmp_path / "set.json", check=False)
-    assert r.returncode == 2 and "'robust' method is not in this build" in r.stderr
-    assert "Traceback" not in r.stderr
-
-
 def test_bad_param_exits_2(tmp_path, shared_data):
-    needs_som()
     src = shared_data / "opensim" / "subject02_static.trc"
     r = run("label", src, "-o", tmp_path / "o.c3d", "--template", src, "--markerset", shared_data / MARKERSET,
             "--method", "som", "--param", "no_such_thing=1", check=False)

@@ -130,14 +130,6 @@ def parse_params(pairs: list[str]) -> dict:
     return params
 
 
-def require_method(method: str) -> None:
-    needed = {"som": "SomParams", "robust": "RobustParams"}[method]
-    if not hasattr(_core, needed):
-        others = [m for m in METHODS if hasattr(_core, {"som": "SomParams", "robust": "RobustParams"}[m])]
-        hint = f"; try --method {others[0]}" if others else ""
-        raise BadInput(f"the '{method}' method is not in this build of mocaplabel (its native part has not landed){hint}")
-
-
 def load_model(args, up_axis: str):
     """The skeleton model from --template (and --markerset), in the input's frame."""
     if args.template.lower().endswith(".json"):
@@ -155,7 +147,6 @@ def load_model(args, up_axis: str):
 
 
 def run_label(args) -> int:
-    require_method(args.method)
     params = parse_params(args.param)
     capture = read_capture(args.input, z_up=args.z_up, rate=args.rate)
     model = load_model(args, capture.up_axis)
@@ -248,8 +239,6 @@ def score_against_key(capture, model, labels: np.ndarray, key_path: str):
 
 
 def run_demo(args) -> int:
-    try:
-        from . import demo  # noqa: PLC0415
-    except ImportError:
-        raise BadInput("the demo is not in this build of mocaplabel yet") from None
+    from . import demo  # noqa: PLC0415  (imported on use: it builds synthetic takes)
+
     return demo.main([]) or 0
