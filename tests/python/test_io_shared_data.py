@@ -1,7 +1,6 @@
 """Every lab file of ../shared/data reads, with the counts its README states."""
 
 import numpy as np
-import pytest
 
 from mocaplabel.io import read_capture
 
