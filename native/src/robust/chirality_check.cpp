@@ -82,12 +82,13 @@ struct Vote {
 // The tetrahedra of pair (a, b) vote per sampled frame (where a, b and some
 // tetrahedron are seen), weighted by the template's flatness.
 Vote vote(const PointFrames& take, const Samples& samples, int a, int b, const std::vector<Tetrahedron>& tets) {
-  int seen = 0, mirrored = 0;
+  int seen = 0, mirrored = 0, either = 0;
   double agreement = 0.0;
   for (size_t k = 0; k < samples.frames.size(); ++k) {
     const Index f = samples.frames[k];
     const auto& slot_of = samples.slots[k];
     const Index sa = slot_of[static_cast<size_t>(a)], sb = slot_of[static_cast<size_t>(b)];
+    if (sa >= 0 || sb >= 0) ++either;
     if (sa < 0 || sb < 0) continue;
     const Eigen::Vector3d xa = take.at(f, sa), xb = take.at(f, sb);
     double v = 0.0, most = 0.0;
@@ -102,7 +103,10 @@ Vote vote(const PointFrames& take, const Samples& samples, int a, int b, const s
     if (v < 0.0) ++mirrored;
     agreement += v / most;
   }
-  if (seen == 0) return {};
+  // A take-level exchange needs the pair seen together in most frames that
+  // show either: a few frames of a ghost beside a marker the subject never
+  // shows must not relabel the take.
+  if (seen == 0 || 2 * seen < either) return {};
   return {static_cast<double>(mirrored) / seen, agreement / seen};
 }
 

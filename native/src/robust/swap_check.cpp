@@ -222,11 +222,22 @@ int exchange_by_neighbours(const BodyModel& body, const PointFrames& take, std::
           const Index f = samples.frames[k];
           const auto& slot_of = samples.slots[k];
           const Index sa = slot_of[static_cast<size_t>(a)], sb = slot_of[static_cast<size_t>(b)];
-          if (sa < 0 || sb < 0) continue;
-          const Eigen::Vector3d xa = take.at(f, sa), xb = take.at(f, sb);
+          if (sa < 0 && sb < 0) continue;
           int used = 0, unused = 0;
-          const double now = error_at(slot_of, a, xa, b, f, &used) + error_at(slot_of, b, xb, a, f, &used);
-          const double swapped = error_at(slot_of, a, xb, b, f, &unused) + error_at(slot_of, b, xa, a, f, &unused);
+          double now = 0.0, swapped = 0.0;
+          if (sa >= 0 && sb >= 0) {
+            const Eigen::Vector3d xa = take.at(f, sa), xb = take.at(f, sb);
+            now = error_at(slot_of, a, xa, b, f, &used) + error_at(slot_of, b, xb, a, f, &used);
+            swapped = error_at(slot_of, a, xb, b, f, &unused) + error_at(slot_of, b, xa, a, f, &unused);
+          } else {
+            // One of the two unlabeled (hidden, or never seen in the take): is
+            // the labeled point the other marker? (an elbow labeled as the
+            // biceps marker the subject does not wear)
+            const int m = sa >= 0 ? a : b, o = sa >= 0 ? b : a;
+            const Eigen::Vector3d x = take.at(f, sa >= 0 ? sa : sb);
+            now = error_at(slot_of, m, x, o, f, &used);
+            swapped = error_at(slot_of, o, x, m, f, &unused);
+          }
           if (used == 0) continue;
           ++both;
           // Clearly broken now (a quarter of the tolerance squared per distance
