@@ -30,6 +30,14 @@ label right, the share of marker samples labeled with a marker of the right segm
 right": tells exchanges inside a segment from worse errors), the share of ghost points that took a
 label, for "arm" the share of the arm's samples right from its 5th frame back on, and the seconds. The most frequent confusions
 of each robust run follow (they show what is left, e.g. a pair labeled the other way round).
+Then the labeled C3D samples in DIR/c3d_samples (--sets c3d), with the marker sets written by hand
+from their labels in bench/markersets (physical markers only: no virtual points or model outputs):
+the Motion Analysis full-body walk and jump, the Innovative Sports Training lower-body gait (its
+static pose is the "static" template), the Vicon CGM2.4 lower-limb walk and the Eb015 cluster
+gait. They run the same scenarios but "other" (one subject each); for the lower-body sets "arm" is
+the left shank and foot (tibia_l, foot_l) gone for 2 s. Without a static trial only "own" runs.
+Leading and trailing frames seeing none of a set's markers are trimmed (the SOM cannot start on an
+empty frame). The takes are short (134-493 frames): none is subsampled.
 Last, unless --no-synthetic: the synthetic figure "everything at once" (a 5-minute 120 Hz walk
 with waving arms, 5 % gaps, 2 mm noise and 3 ghosts per frame, its own T-pose as the template),
 robust only: it needs no data folder. Exits 0 and says so when the data folder is absent.
@@ -60,21 +68,42 @@ TAKES = [
 MARKERSET = "full_body_41.markerset.json"
 ARM_SEGMENTS = ["humerus_l", "radius_l"]
 SCENARIOS = ["clean", "gaps", "arm", "ghosts", "noise", "rot90", "rot180", "rot270", "other"]
+MARKERSETS = ROOT / "bench" / "markersets"  # hand-written from the C3D files' labels
+
+# The labeled C3D samples in c3d_samples/: (row name, motion take, marker set in bench/markersets,
+# same subject's static trial or None, segments gone 2 s in scenario "arm", names the marker set
+# uses: "labels" or "descriptions" (the Motion Analysis files label the medial knee and ankle like
+# the lateral ones, RKNE twice; their point descriptions tell them apart)).
+LOWER_LIMB = ["tibia_l", "foot_l"]  # "arm" for the lower-body sets: the left shank and foot
+C3D_TAKES = [
+    ("mac_walk1", "sample00_Motion_Analysis_Corporation_Walk1.c3d", "mac_full_body_25.markerset.json",
+     None, ARM_SEGMENTS, "descriptions"),
+    ("mac_jump2", "sample00_Motion_Analysis_Corporation_Sample_Jump2.c3d", "mac_full_body_29.markerset.json",
+     None, ARM_SEGMENTS, "descriptions"),
+    ("ist_gait", "sample00_Innovative_Sports_Training_Gait_with_EMG.c3d", "ist_lower_body_24.markerset.json",
+     "sample00_Innovative_Sports_Training_Static_Pose.c3d", LOWER_LIMB, "labels"),
+    ("cgm24_walk", "sample00_Vicon_Motion_Systems_pyCGM2_lower_limb_CGM24_Walking01.c3d",
+     "cgm24_lower_limb_28.markerset.json", None, LOWER_LIMB, "labels"),
+    ("eb015_gait", "sample01_Eb015pr.c3d", "eb015_clusters_26.markerset.json", None, LOWER_LIMB, "labels"),
+]
+C3D_SCENARIOS = [s for s in SCENARIOS if s != "other"]  # one subject each: no other subject's static
 ARM_SECONDS = 2.0
 SEED = 2026
 
 
-def read(path):
+def read(path, names="labels"):
     """A capture via mocaplabel.io; samples exactly at the origin are missing markers (OpenSim
     writes a marker it never saw as zeros: subject02_running's L.Bicep is (0, 0, 0) throughout)."""
     from mocaplabel import io  # the readers: imported late so --help works without them
 
     capture = io.read_capture(str(path))
     capture.points[(capture.points == 0.0).all(axis=2)] = np.nan
+    if names == "descriptions":
+        capture.labels = list(capture.meta["descriptions"])
     return capture
 
 
-def make_scenario(name, truth, capture, markerset, rng):
+def make_scenario(name, truth, capture, markerset, rng, arm_segments=ARM_SEGMENTS):
     """(perturbed truth, ghosts, arm window or None) for one scenario."""
     up = capture.up_axis
     if name == "gaps":
@@ -82,7 +111,7 @@ def make_scenario(name, truth, capture, markerset, rng):
     if name == "arm":
         n = int(round(ARM_SECONDS * capture.rate))
         start = max(0, (truth.shape[0] - n) // 3)
-        arm = scenarios.segment_markers(markerset, ARM_SEGMENTS)
+        arm = scenarios.segment_markers(markerset, arm_segments)
         return scenarios.remove_markers(truth, arm, start, n), None, (arm, start + n)
     if name == "ghosts":
         return truth, scenarios.make_ghosts(truth, 3.0, rng), None
@@ -103,23 +132,37 @@ def first_frame_model(markerset, perturbed, truth, template):
     return _core.SkeletonModel(markerset, rest)
 
 
+def rigid_onto(src, dst, points):
+    """``points`` moved by the rigid fit (Kabsch) of ``src`` onto ``dst`` (row vectors)."""
+    cs, cd = src.mean(axis=0), dst.mean(axis=0)
+    u, _, vt = np.linalg.svd((src - cs).T @ (dst - cd))
+    d = np.sign(np.linalg.det(u @ vt))
+    rot = u @ np.diag([1.0, 1.0, d]) @ vt  # row vectors: x @ rot
+    return (points - cs) @ rot + cd
+
+
 def own_labels_model(markerset, truth, static):
     """Template "own": the take's fullest labeled frame (the first of the fullest); a marker it
     lacks (subject02_running never sees L.Bicep) comes from the static template, moved onto the
-    frame by the rigid fit (Kabsch) of the markers both have."""
+    frame by the rigid fit (Kabsch) of the markers both have. Without a static template (static
+    None) the marker comes from the nearest frame that sees it, fitted the same way."""
     from mocaplabel import _core
 
     seen = np.isfinite(truth).all(axis=2)
     frame = int(np.argmax(seen.sum(axis=1)))
     rest = truth[frame].astype(np.float64)
     have = seen[frame]
-    if not have.all():
-        src, dst = np.asarray(static.rest, dtype=np.float64)[have], rest[have]
-        cs, cd = src.mean(axis=0), dst.mean(axis=0)
-        u, _, vt = np.linalg.svd((src - cs).T @ (dst - cd))
-        d = np.sign(np.linalg.det(u @ vt))
-        rot = u @ np.diag([1.0, 1.0, d]) @ vt  # row vectors: x @ rot
-        rest[~have] = (np.asarray(static.rest, dtype=np.float64)[~have] - cs) @ rot + cd
+    if not have.all() and static is not None:
+        src = np.asarray(static.rest, dtype=np.float64)
+        rest[~have] = rigid_onto(src[have], rest[have], src[~have])
+    elif not have.all():
+        order = np.argsort(np.abs(np.arange(truth.shape[0]) - frame), kind="stable")
+        for m in np.flatnonzero(~have):
+            f = next((int(f) for f in order if seen[f, m]), None)
+            if f is None:
+                raise ValueError(f"the take never sees {markerset.marker_names[m]}: no own template")
+            both = have & seen[f]
+            rest[m] = rigid_onto(truth[f][both].astype(np.float64), rest[both], truth[f][[m]].astype(np.float64))[0]
     return _core.SkeletonModel(markerset, rest)
 
 
@@ -150,7 +193,7 @@ def confusions(labels, raw, names, top=4):
     return ", ".join(f"{name(t)}->{name(l)} {n}" for (t, l), n in pairs.most_common(top))
 
 
-def run_one(motion, name, kind, method, model, markerset, perturbed, truth, raw, present, arm, capture, names):
+def run_one(row, name, kind, method, model, markerset, perturbed, truth, raw, present, arm, capture, names):
     """Labels one scenario's raw take with one method and template, prints its row."""
     start = time.perf_counter()
     try:
@@ -158,13 +201,13 @@ def run_one(motion, name, kind, method, model, markerset, perturbed, truth, raw,
         lab = labeling.label_points(use, raw.points, method=method.rstrip("*"), fragments=raw.fragments,
                                     up_axis=capture.up_axis)
     except (AttributeError, NotImplementedError) as e:  # a method not built into this module
-        print(f"{motion[:-4]:<22}{name:<9}{kind:<9}{method:<8}  n/a ({e})")
+        print(f"{row:<22}{name:<9}{kind:<9}{method:<8}  n/a ({e})")
         return
     seconds = time.perf_counter() - start
     s = scoring.score(lab.labels, raw.truth_labels, present, len(names))
     ghost = f"{s.ghost_labeled_share:.4f}" if s.ghost_points else "-"
     after = f"{arm_after(lab.labels, raw, *arm):.4f}" if arm else "-"
-    print(f"{motion[:-4]:<22}{name:<9}{kind:<9}{method:<8}{s.marker_accuracy:>14.4f}{s.frame_accuracy:>13.4f}"
+    print(f"{row:<22}{name:<9}{kind:<9}{method:<8}{s.marker_accuracy:>14.4f}{s.frame_accuracy:>13.4f}"
           f"{segment_right(lab.labels, raw, markerset):>14.4f}{ghost:>15}{after:>13}{seconds:>9.2f}")
     if method == "robust" and s.marker_correct < s.marker_points:
         print(f"{'':<48}most confused: {confusions(lab.labels, raw, names)}")
@@ -191,47 +234,95 @@ def synthetic_everything(names_width=48):
         print(f"{'':<{names_width}}most confused: {confusions(lab.labels, raw, names)}")
 
 
-def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--data", type=pathlib.Path, default=DEFAULT_DATA)
-    parser.add_argument("--methods", default="robust,som,som*")
-    parser.add_argument("--scenarios", default=",".join(SCENARIOS))
-    parser.add_argument("--templates", default="static,own", help="static (the static trials), own (the take's labels)")
-    parser.add_argument("--no-synthetic", action="store_true", help="skip the synthetic everything-at-once take")
-    args = parser.parse_args(argv)
-    folder = args.data / "opensim"
-    if not (folder / MARKERSET).is_file():
-        print(f"no labeled takes at {folder}: nothing to measure")
-        if not args.no_synthetic and "robust" in args.methods.split(","):
-            synthetic_everything()
-        return 0
-    markerset = load_markerset(str(folder / MARKERSET))
+def run_take(row, capture, markerset, templates, scenario_names, kinds, methods, arm_segments=ARM_SEGMENTS):
+    """Every scenario of one take with the templates asked for (templates: "same", "other", "own";
+    "other" only where the take has another subject's static trial)."""
     names = list(markerset.marker_names)
-    methods = [m for m in args.methods.split(",") if m]
-    kinds = [t for t in args.templates.split(",") if t]
-    print(f"{'take':<22}{'scenario':<9}{'template':<9}{'method':<8}{'markers right':>14}{'frames right':>13}"
-          f"{'segment right':>14}{'ghosts labeled':>15}{'arm from 5th':>13}{'seconds':>9}")
+    truth = scenarios.truth_from_capture(capture, markerset)
+    for k, name in enumerate(scenario_names):
+        rng = np.random.default_rng(SEED + k)
+        perturbed, ghosts, arm = make_scenario(name, truth, capture, markerset, rng, arm_segments)
+        raw = scenarios.make_raw(perturbed, rng, ghosts=ghosts)
+        present = np.isfinite(raw.points).all(axis=2)
+        static = templates.get("other" if name == "other" else "same")
+        runs = [("static", static)] if "static" in kinds and static is not None else []
+        if "own" in kinds and name != "other":  # "other" is about the static trials only
+            runs.append(("own", templates["own"]))
+        for kind, model in runs:
+            for method in methods:
+                if kind == "own" and method == "som*" and runs[0][0] == "static":
+                    continue  # som* starts from the take's frame anyway: once per scenario
+                run_one(row, name, kind, method, model, markerset, perturbed, truth, raw, present, arm,
+                        capture, names)
+        sys.stdout.flush()
+
+
+def opensim_takes(folder, scenario_names, kinds, methods):
+    """The OpenSim TRC takes: each with its subject's static trial and the other subject's."""
+    markerset = load_markerset(str(folder / MARKERSET))
     for motion, same, other in TAKES:
         capture = read(folder / motion)
         truth = scenarios.truth_from_capture(capture, markerset)
         templates = {"same": model_from_capture(markerset, read(folder / same)),
                      "other": model_from_capture(markerset, read(folder / other))}
         templates["own"] = own_labels_model(markerset, truth, templates["same"])
-        for k, name in enumerate(s for s in args.scenarios.split(",") if s):
-            rng = np.random.default_rng(SEED + k)
-            perturbed, ghosts, arm = make_scenario(name, truth, capture, markerset, rng)
-            raw = scenarios.make_raw(perturbed, rng, ghosts=ghosts)
-            present = np.isfinite(raw.points).all(axis=2)
-            runs = [("static", templates["other" if name == "other" else "same"])] if "static" in kinds else []
-            if "own" in kinds and name != "other":  # "other" is about the static trials only
-                runs.append(("own", templates["own"]))
-            for kind, model in runs:
-                for method in methods:
-                    if kind == "own" and method == "som*":  # som* starts from the take's frame anyway
-                        continue
-                    run_one(motion, name, kind, method, model, markerset, perturbed, truth, raw, present, arm,
-                            capture, names)
-            sys.stdout.flush()
+        run_take(motion[:-4], capture, markerset, templates, scenario_names, kinds, methods)
+
+
+def trimmed(capture, markerset):
+    """The capture without the leading and trailing frames that see none of the set's markers
+    (the IST gait starts with an empty frame, which the SOM cannot start from)."""
+    seen = np.isfinite(scenarios.truth_from_capture(capture, markerset)).all(axis=2).any(axis=1)
+    first, last = int(np.argmax(seen)), len(seen) - int(np.argmax(seen[::-1]))
+    capture.points = capture.points[first:last]
+    if capture.residuals is not None:
+        capture.residuals = capture.residuals[first:last]
+    return capture
+
+
+def c3d_takes(folder, scenario_names, kinds, methods):
+    """The labeled C3D samples with the hand-written marker sets of bench/markersets: the static
+    trial where the subject has one, else only the take's own labels as the template."""
+    for row, motion, set_file, static, arm_segments, names in C3D_TAKES:
+        if not (folder / motion).is_file():
+            print(f"{row:<22}missing {motion}: skipped")
+            continue
+        markerset = load_markerset(str(MARKERSETS / set_file))
+        capture = trimmed(read(folder / motion, names), markerset)
+        truth = scenarios.truth_from_capture(capture, markerset)
+        templates = {}
+        if static is not None:
+            templates["same"] = model_from_capture(markerset, read(folder / static, names))
+        templates["own"] = own_labels_model(markerset, truth, templates.get("same"))
+        run_take(row, capture, markerset, templates, [s for s in scenario_names if s in C3D_SCENARIOS],
+                 kinds, methods, arm_segments)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--data", type=pathlib.Path, default=DEFAULT_DATA)
+    parser.add_argument("--methods", default="robust,som,som*")
+    parser.add_argument("--scenarios", default=",".join(SCENARIOS))
+    parser.add_argument("--templates", default="static,own", help="static (the static trials), own (the take's labels)")
+    parser.add_argument("--sets", default="opensim,c3d", help="opensim (the TRC takes), c3d (the C3D samples)")
+    parser.add_argument("--no-synthetic", action="store_true", help="skip the synthetic everything-at-once take")
+    args = parser.parse_args(argv)
+    methods = [m for m in args.methods.split(",") if m]
+    kinds = [t for t in args.templates.split(",") if t]
+    scenario_names = [s for s in args.scenarios.split(",") if s]
+    sets = [s for s in args.sets.split(",") if s]
+    opensim, c3d = args.data / "opensim", args.data / "c3d_samples"
+    have_opensim = "opensim" in sets and (opensim / MARKERSET).is_file()
+    have_c3d = "c3d" in sets and c3d.is_dir()
+    if not have_opensim and not have_c3d:
+        print(f"no labeled takes at {args.data}: nothing to measure")
+    else:
+        print(f"{'take':<22}{'scenario':<9}{'template':<9}{'method':<8}{'markers right':>14}{'frames right':>13}"
+              f"{'segment right':>14}{'ghosts labeled':>15}{'arm from 5th':>13}{'seconds':>9}")
+    if have_opensim:
+        opensim_takes(opensim, scenario_names, kinds, methods)
+    if have_c3d:
+        c3d_takes(c3d, scenario_names, kinds, methods)
     if not args.no_synthetic and "robust" in methods:
         synthetic_everything()
     return 0
