@@ -34,7 +34,8 @@ Then the labeled C3D samples in DIR/c3d_samples (--sets c3d), with the marker se
 from their labels in bench/markersets (physical markers only: no virtual points or model outputs):
 the Motion Analysis full-body walk and jump, the Innovative Sports Training lower-body gait (its
 static pose is the "static" template), the Vicon CGM2.4 lower-limb walk and the Eb015 cluster
-gait. They run the same scenarios but "other" (one subject each); for the lower-body sets "arm" is
+gait. They run the same scenarios; "other" only for the MAC walk, whose template is then the other
+subject's jump (its fullest labeled frame; template column "take"); for the lower-body sets "arm" is
 the left shank and foot (tibia_l, foot_l) gone for 2 s. Without a static trial only "own" runs.
 Leading and trailing frames seeing none of a set's markers are trimmed (the SOM cannot start on an
 empty frame). The takes are short (134-493 frames): none is subsampled.
@@ -73,20 +74,21 @@ MARKERSETS = ROOT / "bench" / "markersets"  # hand-written from the C3D files' l
 # The labeled C3D samples in c3d_samples/: (row name, motion take, marker set in bench/markersets,
 # same subject's static trial or None, segments gone 2 s in scenario "arm", names the marker set
 # uses: "labels" or "descriptions" (the Motion Analysis files label the medial knee and ankle like
-# the lateral ones, RKNE twice; their point descriptions tell them apart)).
+# the lateral ones, RKNE twice; their point descriptions tell them apart), another subject's take
+# or None: its fullest labeled frame is the template of scenario "other" (template column "take")).
 LOWER_LIMB = ["tibia_l", "foot_l"]  # "arm" for the lower-body sets: the left shank and foot
 C3D_TAKES = [
+    # Walk1 and Jump2 are two subjects (shank 44 vs 38.5 cm): the jump's first frame labels the walk
     ("mac_walk1", "sample00_Motion_Analysis_Corporation_Walk1.c3d", "mac_full_body_25.markerset.json",
-     None, ARM_SEGMENTS, "descriptions"),
+     None, ARM_SEGMENTS, "descriptions", "sample00_Motion_Analysis_Corporation_Sample_Jump2.c3d"),
     ("mac_jump2", "sample00_Motion_Analysis_Corporation_Sample_Jump2.c3d", "mac_full_body_29.markerset.json",
-     None, ARM_SEGMENTS, "descriptions"),
+     None, ARM_SEGMENTS, "descriptions", None),
     ("ist_gait", "sample00_Innovative_Sports_Training_Gait_with_EMG.c3d", "ist_lower_body_24.markerset.json",
-     "sample00_Innovative_Sports_Training_Static_Pose.c3d", LOWER_LIMB, "labels"),
+     "sample00_Innovative_Sports_Training_Static_Pose.c3d", LOWER_LIMB, "labels", None),
     ("cgm24_walk", "sample00_Vicon_Motion_Systems_pyCGM2_lower_limb_CGM24_Walking01.c3d",
-     "cgm24_lower_limb_28.markerset.json", None, LOWER_LIMB, "labels"),
-    ("eb015_gait", "sample01_Eb015pr.c3d", "eb015_clusters_26.markerset.json", None, LOWER_LIMB, "labels"),
+     "cgm24_lower_limb_28.markerset.json", None, LOWER_LIMB, "labels", None),
+    ("eb015_gait", "sample01_Eb015pr.c3d", "eb015_clusters_26.markerset.json", None, LOWER_LIMB, "labels", None),
 ]
-C3D_SCENARIOS = [s for s in SCENARIOS if s != "other"]  # one subject each: no other subject's static
 ARM_SECONDS = 2.0
 SEED = 2026
 
@@ -245,7 +247,8 @@ def run_take(row, capture, markerset, templates, scenario_names, kinds, methods,
         raw = scenarios.make_raw(perturbed, rng, ghosts=ghosts)
         present = np.isfinite(raw.points).all(axis=2)
         static = templates.get("other" if name == "other" else "same")
-        runs = [("static", static)] if "static" in kinds and static is not None else []
+        kind = templates.get("other_kind", "static") if name == "other" else "static"
+        runs = [(kind, static)] if "static" in kinds and static is not None else []
         if "own" in kinds and name != "other":  # "other" is about the static trials only
             runs.append(("own", templates["own"]))
         for kind, model in runs:
@@ -283,7 +286,7 @@ def trimmed(capture, markerset):
 def c3d_takes(folder, scenario_names, kinds, methods):
     """The labeled C3D samples with the hand-written marker sets of bench/markersets: the static
     trial where the subject has one, else only the take's own labels as the template."""
-    for row, motion, set_file, static, arm_segments, names in C3D_TAKES:
+    for row, motion, set_file, static, arm_segments, names, other in C3D_TAKES:
         if not (folder / motion).is_file():
             print(f"{row:<22}missing {motion}: skipped")
             continue
@@ -294,7 +297,11 @@ def c3d_takes(folder, scenario_names, kinds, methods):
         if static is not None:
             templates["same"] = model_from_capture(markerset, read(folder / static, names))
         templates["own"] = own_labels_model(markerset, truth, templates.get("same"))
-        run_take(row, capture, markerset, templates, [s for s in scenario_names if s in C3D_SCENARIOS],
+        if other is not None:
+            other_truth = scenarios.truth_from_capture(trimmed(read(folder / other, names), markerset), markerset)
+            templates["other"] = own_labels_model(markerset, other_truth, None)
+            templates["other_kind"] = "take"
+        run_take(row, capture, markerset, templates, [s for s in scenario_names if s != "other" or other],
                  kinds, methods, arm_segments)
 
 
