@@ -31,6 +31,33 @@ double assignment_cost(const Eigen::MatrixX3d& predicted, const Eigen::MatrixX3d
   return total / (static_cast<double>(predicted.rows()) * g2);
 }
 
+// A rigid (or similarity) fit that ignores a few outlying correspondences: a
+// marker placed elsewhere on this subject than on the template's (an offset
+// marker on the back), or a wrong point taken while the pose is still rough,
+// would otherwise pull the whole fit and every label after it. The worst
+// pair beyond `gate` is dropped and the rest refitted, at most a quarter of
+// the pairs and never below three; rows from `keep_from` on (a joint pivot)
+// are never dropped.
+RigidTransform fit_trimmed(const Eigen::MatrixX3d& src, const Eigen::MatrixX3d& dst, bool with_scale, double gate,
+                           Eigen::Index keep_from) {
+  std::vector<double> weight(static_cast<size_t>(src.rows()), 1.0);
+  RigidTransform t = fit_rigid(src, dst, weight, with_scale);
+  const Eigen::Index max_drop = std::min<Eigen::Index>(src.rows() / 4, src.rows() - 3);
+  for (Eigen::Index dropped = 0; dropped < max_drop; ++dropped) {
+    Eigen::Index worst = -1;
+    double worst_r = gate * gate;
+    for (Eigen::Index i = 0; i < std::min(keep_from, src.rows()); ++i) {
+      if (weight[static_cast<size_t>(i)] == 0.0) continue;
+      const double r = (t.apply(src.row(i).transpose()) - dst.row(i).transpose()).squaredNorm();
+      if (r > worst_r) worst_r = r, worst = i;
+    }
+    if (worst < 0) break;
+    weight[static_cast<size_t>(worst)] = 0.0;
+    t = fit_rigid(src, dst, weight, with_scale);
+  }
+  return t;
+}
+
 Eigen::MatrixX3d place(const Eigen::MatrixX3d& shape, const Eigen::Matrix3d& r, const Eigen::Vector3d& at) {
   Eigen::MatrixX3d out = shape * r.transpose();
   out.rowwise() += at.transpose();
@@ -109,7 +136,8 @@ class SegmentFitter {
       if (src.size() < 3) break;
       Eigen::MatrixX3d a(static_cast<Eigen::Index>(src.size()), 3), b(a.rows(), 3);
       for (size_t i = 0; i < src.size(); ++i) a.row(static_cast<Eigen::Index>(i)) = src[i], b.row(static_cast<Eigen::Index>(i)) = dst[i];
-      RigidTransform t = fit_rigid(a, b, {});
+      // Scale fixed: the similarity fit would shrink a small set onto a wrong point.
+      RigidTransform t = fit_trimmed(a, b, false, gate_, a.rows() - (pivot ? 1 : 0));
       t.scale = scale_;
       pose = t;
     }
@@ -367,7 +395,7 @@ InitResult initialise_frame(const BodyModel& body, const Eigen::MatrixX3d& point
       src.row(static_cast<Eigen::Index>(i)) = trunk_rest.row(rows[i]);
       dst.row(static_cast<Eigen::Index>(i)) = points.row(assigned[static_cast<size_t>(rows[i])]);
     }
-    RigidTransform t = fit_rigid(src, dst, {}, true);
+    RigidTransform t = fit_trimmed(src, dst, true, 2.0 * gate * whole.scale, src.rows());
     if (t.scale > 0.8 * scale && t.scale < 1.25 * scale) whole = t;
   }
   const double final_gate = gate * whole.scale;
