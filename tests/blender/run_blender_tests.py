@@ -1,7 +1,11 @@
 """Runs the headless Blender tests: pytest inside one `blender -b` process, with
-the add-on staged into a temporary user-scripts folder and enabled by conftest.
+the add-on installed from its zip (as a user would) into a temporary
+user-scripts folder and enabled by conftest.
 
 Usage: /usr/bin/python3 tests/blender/run_blender_tests.py [BUILD_DIR] [pytest args...]
+
+The tests find the zip in $MOCAPLABEL_TEST_ZIP and a scratch folder in
+$MOCAPLABEL_TEST_TMP (both removed afterwards).
 """
 
 from __future__ import annotations
@@ -15,7 +19,7 @@ import tempfile
 
 HERE = pathlib.Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
-from stage_addon import ROOT, stage_addon  # noqa: E402
+from stage_addon import ROOT, build_zip, install_zip  # noqa: E402
 
 
 def main(argv: list[str]) -> int:
@@ -26,10 +30,12 @@ def main(argv: list[str]) -> int:
         print("blender is not installed (make deps installs it)", file=sys.stderr)
         return 1
     with tempfile.TemporaryDirectory(prefix="mocaplabel-blender-") as tmp:
+        zip_path = build_zip(build_dir.resolve(), pathlib.Path(tmp) / "dist")
         user_scripts = pathlib.Path(tmp) / "scripts"
-        stage_addon(user_scripts / "addons", build_dir.resolve())
-        env = dict(os.environ, BLENDER_USER_SCRIPTS=str(user_scripts), MOCAPLABEL_TEST_TMP=tmp)
-        # The staged add-on, not build/python, must be what the tests import.
+        install_zip(zip_path, user_scripts / "addons")
+        env = dict(os.environ, BLENDER_USER_SCRIPTS=str(user_scripts), MOCAPLABEL_TEST_TMP=tmp,
+                   MOCAPLABEL_TEST_ZIP=str(zip_path))
+        # The installed add-on, not build/python, must be what the tests import.
         env.pop("PYTHONPATH", None)
         args = ["-q", "-p", "no:cacheprovider", str(HERE)] + extra
         expr = f"import sys, pytest; sys.exit(pytest.main({args!r}))"

@@ -1,0 +1,197 @@
+"""Labeling in batch, through Blender in background mode:
+
+    blender -b --factory-startup [SCENE.blend] \\
+        --python-expr "import mocap_labeler.batch as b; b.main()" -- \\
+        label (INPUT.c3d|INPUT.trc | --source NAME) -o OUT.blend \\
+        (--rig ARMATURE | --template STATIC --markerset SET.json) \\
+        [--method robust|som] [--param KEY=VALUE ...] [--seed N] [--no-armature] \\
+        [--export LABELED.trc|.c3d]
+
+Enables the add-on when it is not enabled yet, labels, writes OUT.blend
+atomically (a temporary copy renamed over the target, so a failed run never
+leaves half a file) and exits 0, or exits non-zero with the reason on stderr.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+
+EXIT_OK = 0
+EXIT_FAILED = 1  # the inputs were understood but labeling or writing failed
+EXIT_USAGE = 2  # the command line itself is wrong (argparse's convention)
+
+ADDON = __name__.rpartition(".")[0] or "mocap_labeler"
+
+
+class UsageError(Exception):
+    pass
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # argparse would print and exit by itself
+        raise UsageError(message)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="mocap_labeler.batch", description="Label unlabeled motion-capture markers "
+                     "(arguments after Blender's '--').")
+    commands = parser.add_subparsers(dest="command", metavar="label")
+    label = commands.add_parser("label", help="label a take and save the result as a .blend")
+    label.add_argument("input", nargs="?", help="unlabeled capture file (.c3d or .trc)")
+    label.add_argument("--source", help="object or collection of the opened scene holding the "
+                                        "unlabeled markers (instead of INPUT)")
+    label.add_argument("-o", "--output", required=True, help="the .blend to write")
+    label.add_argument("--rig", help="template armature of the scene, with marker empties on its bones")
+    label.add_argument("--template", help="labeled static capture (.c3d/.trc), or a marker-set "
+                                          ".json with rest_positions")
+    label.add_argument("--markerset", help="marker-set .json (with --template STATIC)")
+    label.add_argument("--method", choices=("robust", "som"), default="robust")
+    label.add_argument("--param", action="append", default=[], metavar="KEY=VALUE",
+                       help="a parameter of the method (repeatable)")
+    label.add_argument("--seed", type=int, default=0)
+    label.add_argument("--no-armature", action="store_true", help="write only the labeled empties")
+    label.add_argument("--export", help="also write the labeled markers to this .c3d or .trc")
+    return parser
+
+
+def parse_args(argv: list[str]) -> argparse.Namespace:
+    args = build_parser().parse_args(argv)
+    if args.command != "label":
+        raise UsageError("the only command is 'label'")
+    if bool(args.input) == bool(args.source):
+        raise UsageError("give either an INPUT file or --source NAME, not both or neither")
+    if bool(args.rig) == bool(args.template):
+        raise UsageError("give either --rig ARMATURE or --template STATIC [--markerset SET.json]")
+    if not args.output.lower().endswith(".blend"):
+        raise UsageError(f"the output must be a .blend file, not '{args.output}'")
+    if args.export and os.path.splitext(args.export)[1].lower() not in (".c3d", ".trc"):
+        raise UsageError(f"--export writes .c3d or .trc, not '{args.export}'")
+    params = {}
+    for item in args.param:
+        key, sep, value = item.partition("=")
+        if not sep or not key:
+            raise UsageError(f"--param needs KEY=VALUE, not '{item}'")
+        params[key.strip()] = value.strip()
+    args.params = params
+    return args
+
+
+def script_args(argv: list[str]) -> list[str]:
+    """Blender's own arguments end at '--'."""
+    return argv[argv.index("--") + 1:] if "--" in argv else []
+
+
+def ensure_enabled() -> None:
+    """Enables the add-on in this session when the user has not (factory startup)."""
+    import addon_utils
+    import bpy
+
+    if ADDON not in bpy.context.preferences.addons:
+        # `import mocap_labeler.batch` already imported the package: tell addon_utils
+        # it is current, or it reloads it and says "module changed on disk".
+        package = sys.modules.get(ADDON)
+        if package is not None and getattr(package, "__file__", None):
+            package.__time__ = os.path.getmtime(package.__file__)
+        addon_utils.enable(ADDON, default_set=True, handle_error=_raise)
+    if ADDON not in bpy.context.preferences.addons:
+        raise RuntimeError(f"the add-on '{ADDON}' could not be enabled")
+
+
+def _raise(error):
+    raise error
+
+
+def save_atomically(path: str) -> None:
+    """Writes the open file to path through a temporary copy renamed over it."""
+    import bpy
+
+    path = os.path.abspath(path)
+    folder = os.path.dirname(path)
+    if not os.path.isdir(folder):
+        raise FileNotFoundError(2, "no such folder", folder)
+    tmp = os.path.join(folder, f".{os.path.basename(path)}.{os.getpid()}.tmp.blend")
+    try:
+        result = bpy.ops.wm.save_as_mainfile(filepath=tmp, copy=True)
+        if "FINISHED" not in result or not os.path.isfile(tmp):
+            raise OSError(f"Blender could not write {tmp}")
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+
+
+def export_atomically(path: str, capture) -> None:
+    """Writes the labeled markers through a temporary name with the same extension."""
+    from . import labeled_export
+
+    path = os.path.abspath(path)
+    stem, ext = os.path.splitext(path)
+    tmp = f"{stem}.{os.getpid()}.tmp{ext}"
+    try:
+        labeled_export.write_labeled(tmp, capture)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+
+
+def run(args: argparse.Namespace, log=print) -> None:
+    """The label command (raises on failure)."""
+    import bpy
+
+    from . import axes, ops_label, pipeline, scene_sources
+
+    scene = bpy.context.scene
+    if args.source:
+        take = pipeline.take_from_source(scene, scene_sources.find_source(scene, args.source))
+    else:
+        # A file starts the timeline at the capture's own rate, as File > Import does.
+        take = pipeline.take_from_file(scene, args.input, fit_scene=True)
+    rig = None
+    if args.rig:
+        rig = bpy.data.objects.get(args.rig)
+        if rig is None or rig.type != "ARMATURE":
+            raise ValueError(f"the scene has no armature named '{args.rig}'")
+    model = pipeline.template_model(rig=rig, template=args.template or "", markerset=args.markerset or "")
+    job = pipeline.LabelJob(take, model, rig=rig, method=args.method, params=args.params, seed=args.seed)
+    job.run()
+    result = job.write(scene, armature=not args.no_armature)
+    ops_label.store_result(scene.mocaplabel, result)
+    log(f"mocap_labeler: {result.summary}")
+    if args.export:
+        labeled = result.markers_only()
+        up_axis = take.capture.meta.get("file_up_axis", "Z")
+        export_atomically(args.export, axes.capture_to_file_axes(labeled, up_axis))
+        log(f"mocap_labeler: labeled markers written to {os.path.abspath(args.export)}")
+    save_atomically(args.output)
+    log(f"mocap_labeler: saved {os.path.abspath(args.output)}")
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Entry point of the batch command; always ends the process with sys.exit."""
+    argv = script_args(sys.argv if argv is None else argv)
+    code = EXIT_OK
+    try:
+        args = parse_args(argv)
+        ensure_enabled()
+        from .errors import USER_ERRORS, user_message
+
+        try:
+            run(args)
+        except USER_ERRORS as e:
+            print(f"mocap_labeler: error: {user_message(e)}", file=sys.stderr)
+            code = EXIT_FAILED
+    except UsageError as e:
+        print(f"mocap_labeler: usage error: {e}\n{build_parser().format_usage()}", file=sys.stderr, end="")
+        code = EXIT_USAGE
+    except Exception as e:  # a bug: still say why and fail, never exit 0
+        import traceback
+
+        traceback.print_exc()
+        print(f"mocap_labeler: internal error: {e}", file=sys.stderr)
+        code = EXIT_FAILED
+    sys.stdout.flush()
+    sys.stderr.flush()
+    sys.exit(code)

@@ -1,0 +1,180 @@
+"""The Label operator: reads the source on the main thread, labels on a worker
+thread while Blender stays responsive (progress bar, Esc cancels), writes the
+labeled empties and armature back on the main thread as one undo step.
+
+In background mode timers never fire, so execute() does the whole job at once.
+"""
+
+from __future__ import annotations
+
+import threading
+
+import bpy
+
+from . import compat, pipeline
+from .modes import object_mode
+from .errors import USER_ERRORS, user_message
+from .mocaplabel import Cancelled
+
+
+def store_result(settings, result: pipeline.LabelResult) -> None:
+    """Keeps the run's per-marker numbers on the scene settings for the panel."""
+    settings.results.clear()
+    for name, share, conf in zip(result.markers, result.labeled_share, result.mean_confidence):
+        item = settings.results.add()
+        item.name = name
+        item.labeled_share = float(share) * 100.0
+        item.mean_confidence = float(conf)
+    settings.result_summary = result.summary
+    settings.result_collection = result.collection
+    settings.result_armature = result.armature
+
+
+def prepare_job(context) -> pipeline.LabelJob:
+    """The run's inputs from the panel settings (main thread: reads the scene)."""
+    settings = context.scene.mocaplabel
+    source = settings.source()
+    if source is None:
+        raise ValueError("choose the unlabeled markers to label (Source)")
+    rig = settings.rig if settings.template_kind == "RIG" else None
+    if settings.template_kind == "RIG" and rig is None:
+        raise ValueError("choose a template rig, or switch the template to a file")
+    template = bpy.path.abspath(settings.template_path) if settings.template_kind == "FILE" else ""
+    markerset = bpy.path.abspath(settings.markerset_path) if settings.template_kind == "FILE" else ""
+    model = pipeline.template_model(rig=rig, template=template, markerset=markerset)
+    take = pipeline.take_from_source(context.scene, source)
+    return pipeline.LabelJob(take, model, rig=rig, method=settings.method,
+                             params=settings.method_params(), seed=settings.seed)
+
+
+class _Worker:
+    """Runs job.run on a thread; progress and cancel cross threads through plain
+    attributes (no bpy off the main thread)."""
+
+    def __init__(self, job: pipeline.LabelJob):
+        self.job = job
+        self.done = 0
+        self.total = 0
+        self.cancel = False
+        self.error: BaseException | None = None
+        self.thread = threading.Thread(target=self._run, name="mocaplabel-label", daemon=True)
+
+    def _progress(self, done: int, total: int) -> bool:
+        self.done, self.total = done, total
+        return not self.cancel
+
+    def _run(self) -> None:
+        try:
+            self.job.run(progress=self._progress)
+        except BaseException as e:  # handed to the main thread, reported there
+            self.error = e
+
+    @property
+    def fraction(self) -> float:
+        return self.done / self.total if self.total else 0.0
+
+
+class MOCAPLABEL_OT_label(bpy.types.Operator):
+    """Label the unlabeled markers of the source against the template and write labeled empties and an animated armature (Esc cancels)"""
+
+    bl_idname = "mocaplabel.label"
+    bl_label = "Label Markers"
+    bl_options = {"REGISTER", "UNDO"}
+
+    _timer = None
+    _worker = None
+
+    @classmethod
+    def poll(cls, context):
+        settings = getattr(context.scene, "mocaplabel", None)
+        if settings is None or settings.source() is None:
+            cls.poll_message_set_safe("Choose the unlabeled markers (Source) first")
+            return False
+        return True
+
+    @classmethod
+    def poll_message_set_safe(cls, text):
+        # poll_message_set exists from 3.0; keep poll() working without it.
+        if hasattr(cls, "poll_message_set"):
+            cls.poll_message_set(text)
+
+    def execute(self, context):
+        """Synchronous run: background mode, scripts, redo."""
+        try:
+            with object_mode(context):
+                job = prepare_job(context)
+            job.run()
+            return self._finish(context, job)
+        except USER_ERRORS as e:
+            self.report({"ERROR"}, user_message(e))
+            return {"CANCELLED"}
+
+    def invoke(self, context, event):
+        if bpy.app.background:
+            return self.execute(context)
+        try:
+            with object_mode(context):
+                job = prepare_job(context)
+        except USER_ERRORS as e:
+            self.report({"ERROR"}, user_message(e))
+            return {"CANCELLED"}
+        self._worker = _Worker(job)
+        self._worker.thread.start()
+        wm = context.window_manager
+        self._timer = wm.event_timer_add(0.1, window=context.window)
+        wm.progress_begin(0, 1000)
+        compat.status_text_set(context, "Labeling markers... (Esc to cancel)")
+        wm.modal_handler_add(self)
+        return {"RUNNING_MODAL"}
+
+    def modal(self, context, event):
+        worker = self._worker
+        if event.type == "ESC":
+            worker.cancel = True  # the native loop sees it at its next progress call
+            return {"RUNNING_MODAL"}
+        if event.type != "TIMER":
+            return {"PASS_THROUGH"}
+        context.window_manager.progress_update(int(worker.fraction * 1000))
+        if worker.thread.is_alive():
+            compat.status_text_set(context, f"Labeling markers: {worker.fraction * 100:.0f} % (Esc to cancel)")
+            return {"RUNNING_MODAL"}
+        self._stop(context)
+        if worker.error is not None:
+            if isinstance(worker.error, Cancelled):
+                self.report({"WARNING"}, "Labeling cancelled; the scene is unchanged")
+                return {"CANCELLED"}
+            if isinstance(worker.error, USER_ERRORS):
+                self.report({"ERROR"}, user_message(worker.error))
+                return {"CANCELLED"}
+            raise worker.error
+        try:
+            return self._finish(context, worker.job)
+        except USER_ERRORS as e:
+            self.report({"ERROR"}, user_message(e))
+            return {"CANCELLED"}
+
+    def cancel(self, context):
+        # Blender is closing the window or file: stop the worker and wait for it.
+        if self._worker is not None:
+            self._worker.cancel = True
+            self._worker.thread.join()
+        self._stop(context)
+
+    def _stop(self, context):
+        wm = context.window_manager
+        if self._timer is not None:
+            wm.event_timer_remove(self._timer)
+            self._timer = None
+        wm.progress_end()
+        compat.status_text_set(context, None)
+
+    def _finish(self, context, job: pipeline.LabelJob):
+        settings = context.scene.mocaplabel
+        with object_mode(context):
+            result = job.write(context.scene, armature=settings.make_armature)
+        store_result(settings, result)
+        self.report({"INFO"}, result.summary)
+        return {"FINISHED"}
+
+
+classes = (MOCAPLABEL_OT_label,)

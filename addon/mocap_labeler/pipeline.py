@@ -1,0 +1,231 @@
+"""One labeling run, shared by the Label operator and the batch command.
+
+    take = take_from_source(scene, source)  | take_from_file(scene, path)   main thread
+    model = template_model(rig=...)         | template_model(template=..., markerset=...)
+    job = LabelJob(take, model, ...)
+    job.run(progress)                        any thread: no bpy, the native code releases the GIL
+    result = job.write(scene)                main thread: labeled empties + animated armature
+
+Reading and writing the scene is the scene layer's job (scene_sources,
+scene_write, rig_template); this module only strings the steps together.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from typing import Callable, Optional
+
+import numpy as np
+
+from . import axes
+from .mocaplabel import Capture, load_markerset, model_from_capture, model_from_markerset_file
+from .mocaplabel.labeling import label_points
+
+# Custom properties on the labeled collection: what Export needs to write the
+# markers back at the capture's own rate, frame numbers and sample count.
+PROP_RATE = "mocaplabel_rate"
+PROP_FIRST_FRAME = "mocaplabel_first_frame"
+PROP_FRAMES = "mocaplabel_frames"
+PROP_TIME0 = "mocaplabel_time0"
+PROP_TIME_STEP = "mocaplabel_time_step"
+PROP_UP_AXIS = "mocaplabel_file_up_axis"
+
+
+@dataclasses.dataclass
+class Take:
+    """An unlabeled take in Blender's axes and the scene frame of each sample."""
+
+    capture: Capture
+    times: np.ndarray
+    name: str
+    info: object = None  # scene_sources.SourceInfo when it came from the scene
+
+
+def scene_fps(scene) -> float:
+    return scene.render.fps / scene.render.fps_base
+
+
+def sample_times(scene, rate: float, frames: int) -> np.ndarray:
+    """Scene frames (possibly fractional) of a take's samples, first at frame_start."""
+    return scene.frame_start + np.arange(frames, dtype=np.float64) * (scene_fps(scene) / rate)
+
+
+def fit_scene_to_rate(scene, rate: float, frames: int) -> None:
+    """Scene rate = capture rate (when it is a whole number) and a frame range
+    covering the take, so every sample lands on a frame."""
+    if abs(rate - round(rate)) < 1e-6 and 1 <= round(rate) <= 1000:
+        scene.render.fps = int(round(rate))
+        scene.render.fps_base = 1.0
+    last = scene.frame_start + math.ceil((frames - 1) * scene_fps(scene) / rate - 1e-9)
+    scene.frame_end = max(scene.frame_start, last)
+
+
+def take_from_source(scene, source) -> Take:
+    """The take behind a scene source (collection of empties, C3D armature, point-cache mesh)."""
+    from . import scene_sources
+
+    capture, info = scene_sources.capture_from_source(source, scene)
+    return Take(capture=capture, times=np.asarray(info.times, dtype=np.float64), name=source.name, info=info)
+
+
+def read_capture_file(path: str) -> Capture:
+    """A C3D/TRC file in Blender's axes (metres, Z up)."""
+    from .mocaplabel import io
+
+    return axes.capture_to_z_up(io.read_capture(path))
+
+
+def take_from_file(scene, path: str, fit_scene: bool = False) -> Take:
+    """A C3D/TRC take placed on the scene's timeline from frame_start."""
+    import os
+
+    capture = read_capture_file(path)
+    if fit_scene:
+        fit_scene_to_rate(scene, capture.rate, capture.frames)
+    name = os.path.splitext(os.path.basename(path))[0]
+    return Take(capture=capture, times=sample_times(scene, capture.rate, capture.frames), name=name)
+
+
+def template_model(rig=None, template: str = "", markerset: str = ""):
+    """The skeleton model to label against: from a rig with marker empties, from a
+    labeled static capture plus marker-set file, or from a marker-set file with
+    rest positions. ValueError in the user's terms when the choice is incomplete."""
+    if rig is not None:
+        from . import rig_template
+
+        return rig_template.model_from_rig(rig)
+    if template and template.lower().endswith(".json") and not markerset:
+        return model_from_markerset_file(template)
+    if template:
+        if not markerset:
+            raise ValueError("a static template capture needs a marker-set file to say which marker "
+                             "sits on which segment")
+        return model_from_capture(load_markerset(markerset), read_capture_file(template))
+    raise ValueError("choose a template: a rig with marker empties parented to its bones, or a "
+                     "static capture and a marker-set file")
+
+
+def fragment_ids(capture: Capture) -> np.ndarray:
+    """(frames, columns) int32: each sample's column, -1 where empty. A raw
+    capture's column is one trajectory fragment; the robust method keeps one
+    label along it."""
+    ids = np.broadcast_to(np.arange(capture.columns, dtype=np.int32), capture.points.shape[:2])
+    return np.where(capture.present(), ids, np.int32(-1)).astype(np.int32)
+
+
+def marker_summary(labels: np.ndarray, confidence: np.ndarray, marker_count: int):
+    """Per marker: share of frames in which some point got its label, and the
+    mean confidence of those labels. labels/confidence: (frames, points)."""
+    frames = labels.shape[0]
+    share = np.zeros(marker_count)
+    mean_conf = np.zeros(marker_count)
+    valid = (labels >= 0) & (labels < marker_count)
+    if frames == 0 or not valid.any():
+        return share, mean_conf
+    frame_idx = np.nonzero(valid)[0]
+    marker_idx = labels[valid]
+    seen = np.zeros((frames, marker_count), dtype=bool)
+    seen[frame_idx, marker_idx] = True
+    share = seen.mean(axis=0)
+    counts = np.bincount(marker_idx, minlength=marker_count)
+    sums = np.bincount(marker_idx, weights=confidence[valid].astype(np.float64), minlength=marker_count)
+    mean_conf = np.divide(sums, counts, out=np.zeros(marker_count), where=counts > 0)
+    return share, mean_conf
+
+
+@dataclasses.dataclass
+class LabelResult:
+    labeled: Capture  # markers in set order, then the points left unlabeled
+    markers: list
+    labeled_share: np.ndarray
+    mean_confidence: np.ndarray
+    seconds: float
+    collection: object = None
+    armature: object = None
+
+    @property
+    def summary(self) -> str:
+        share = float(np.mean(self.labeled_share)) * 100 if len(self.markers) else 0.0
+        return (f"{len(self.markers)} markers over {self.labeled.frames} frames: "
+                f"{share:.1f} % labeled, in {self.seconds:.1f} s")
+
+    def markers_only(self) -> Capture:
+        """The labeled markers without the unlabeled leftovers (what Export writes)."""
+        m = len(self.markers)
+        residuals = None if self.labeled.residuals is None else self.labeled.residuals[:, :m]
+        return dataclasses.replace(self.labeled, points=self.labeled.points[:, :m],
+                                   labels=list(self.labeled.labels[:m]), residuals=residuals)
+
+
+class LabelJob:
+    """A run's inputs; run() may be called on a worker thread."""
+
+    def __init__(self, take: Take, model, rig=None, method: str = "robust", params: dict | None = None,
+                 seed: int = 0):
+        self.take = take
+        self.model = model
+        self.rig = rig
+        self.method = method
+        self.params = dict(params or {})
+        self.seed = seed
+        self.labeling = None
+        self.seconds = 0.0
+        if take.capture.frames == 0 or not take.capture.present().any():
+            raise ValueError(f"'{take.name}' holds no marker samples to label")
+
+    def run(self, progress: Optional[Callable[[int, int], Optional[bool]]] = None):
+        """Labels the whole take. No bpy: safe off the main thread."""
+        start = time.perf_counter()
+        capture = self.take.capture
+        self.labeling = label_points(self.model, capture.points, method=self.method, params=self.params,
+                                     fragments=fragment_ids(capture), up_axis=capture.up_axis,
+                                     seed=self.seed, progress=progress)
+        self.seconds = time.perf_counter() - start
+        return self.labeling
+
+    def result(self) -> LabelResult:
+        """The labeled capture and per-marker numbers (no bpy)."""
+        from .mocaplabel import assemble
+
+        if self.labeling is None:
+            raise RuntimeError("run() first")
+        labeled = assemble.labeled_capture(self.take.capture, self.model, self.labeling, fill=False)
+        markers = list(self.model.marker_set.marker_names)
+        share, conf = marker_summary(np.asarray(self.labeling.labels), np.asarray(self.labeling.confidence),
+                                     len(markers))
+        return LabelResult(labeled=labeled, markers=markers, labeled_share=share, mean_confidence=conf,
+                           seconds=self.seconds)
+
+    def write(self, scene, armature: bool = True, name: str | None = None) -> LabelResult:
+        """Writes the labeled empties (and the animated armature) as new objects."""
+        from . import scene_write
+
+        result = self.result()
+        name = name or self.take.name
+        labeled = result.markers_only()
+        confidence = labeled.residuals if labeled.residuals is not None else \
+            labeled.present().astype(np.float32)
+        confidence = np.clip(confidence, 0.0, 1.0).astype(np.float32)
+        times = self.take.times
+        result.collection = scene_write.write_labeled_empties(scene, labeled, confidence, times,
+                                                              f"{name} labeled")
+        remember_timing(result.collection, self.take)
+        if armature:
+            result.armature = scene_write.write_armature_animation(scene, self.rig, self.model, labeled,
+                                                                   times, f"{name} skeleton")
+        return result
+
+
+def remember_timing(collection, take: Take) -> None:
+    """Stores the take's rate, frame numbers and sample times on the output, so
+    Export can write the markers at the capture's own rate and count."""
+    capture = take.capture
+    collection[PROP_RATE] = float(capture.rate)
+    collection[PROP_FIRST_FRAME] = int(capture.first_frame)
+    collection[PROP_FRAMES] = int(capture.frames)
+    collection[PROP_TIME0] = float(take.times[0]) if len(take.times) else 0.0
+    step = float(take.times[1] - take.times[0]) if len(take.times) > 1 else 1.0
+    collection[PROP_TIME_STEP] = step
+    collection[PROP_UP_AXIS] = str(capture.meta.get("file_up_axis", capture.up_axis))

@@ -1,0 +1,162 @@
+"""The add-on's settings, stored on the scene (one PointerProperty) so they are
+saved with the file and survive redraws, including the last run's results."""
+
+from __future__ import annotations
+
+import bpy
+from bpy.props import (
+    BoolProperty,
+    CollectionProperty,
+    EnumProperty,
+    FloatProperty,
+    IntProperty,
+    PointerProperty,
+    StringProperty,
+)
+from bpy.types import PropertyGroup
+
+from .mocaplabel import _core
+from .mocaplabel.labeling import DEFAULT_METHOD
+
+# Shown first, in the paper's order; any other native parameter follows alphabetically.
+PREFERRED_ORDER = ("epsilon", "sigma", "lpm", "iterations")
+
+METHOD_ITEMS = (
+    ("robust", "Robust", "Tracks fragments and the skeleton frame to frame; copes with gaps and "
+     "ghost markers (the default)"),
+    ("som", "Self-organizing map", "The paper's method: a SOM of the marker tree adapted to every frame "
+     "(Weber, Ben Amor, Alexander 2008)"),
+)
+NATIVE_PARAMS = {"som": "SomParams", "robust": "RobustParams"}
+
+
+def native_defaults(method: str):
+    """The native parameter struct of a method with its defaults, or None when
+    this build of the module lacks the method."""
+    cls = getattr(_core, NATIVE_PARAMS[method], None)
+    return cls() if cls is not None else None
+
+
+def native_fields(params) -> list[str]:
+    """The plain number/flag fields of a native parameter struct, display order."""
+    if params is None:
+        return []
+    names = [n for n in dir(params) if not n.startswith("_")
+             and isinstance(getattr(params, n), (bool, int, float))]
+    first = [n for n in PREFERRED_ORDER if n in names]
+    return first + sorted(n for n in names if n not in first)
+
+
+def _field_doc(params, name: str) -> str:
+    doc = getattr(type(params), name, None).__doc__ or ""
+    return doc.strip().split("\n")[0][:400]
+
+
+def params_group(method: str) -> type:
+    """A PropertyGroup mirroring the method's native parameter struct.
+
+    Built from the compiled module at registration, so the panel always offers
+    exactly the parameters (names, types, defaults, docs) the native code takes,
+    and the values go to ``labeling.make_params`` under the same names.
+    """
+    params = native_defaults(method)
+    annotations = {}
+    for name in native_fields(params):
+        default = getattr(params, name)
+        label = name.replace("_", " ").capitalize()
+        doc = _field_doc(params, name)
+        if isinstance(default, bool):
+            annotations[name] = BoolProperty(name=label, description=doc, default=default)
+        elif isinstance(default, int):
+            annotations[name] = IntProperty(name=label, description=doc, default=default)
+        else:
+            annotations[name] = FloatProperty(name=label, description=doc, default=default, precision=4)
+    return type(
+        f"MOCAPLABEL_PG_{method}_params",
+        (PropertyGroup,),
+        {"__annotations__": annotations, "fields": tuple(annotations), "available": params is not None},
+    )
+
+
+MOCAPLABEL_PG_som_params = params_group("som")
+MOCAPLABEL_PG_robust_params = params_group("robust")
+
+
+class MOCAPLABEL_PG_marker_result(PropertyGroup):
+    """How one marker fared in the last run."""
+
+    # `name` (inherited) is the marker label.
+    labeled_share: FloatProperty(name="Labeled", description="Share of frames in which the marker was "
+                                 "identified", subtype="PERCENTAGE", min=0.0, max=100.0)
+    mean_confidence: FloatProperty(name="Confidence", description="Mean confidence of the marker's labels "
+                                   "over the frames it was identified", min=0.0, max=1.0)
+
+
+def _is_armature(_self, obj):
+    return obj.type == "ARMATURE"
+
+
+class MOCAPLABEL_PG_settings(PropertyGroup):
+    """Everything the Mocap panel shows, per scene."""
+
+    source_kind: EnumProperty(
+        name="Source kind",
+        items=(("COLLECTION", "Collection", "A collection of empties, one per trajectory"),
+               ("OBJECT", "Object", "An empty in a collection, an imported C3D armature, or a mesh "
+                "with a point cache")),
+        default="COLLECTION",
+    )
+    source_collection: PointerProperty(name="Source", type=bpy.types.Collection,
+                                       description="The unlabeled markers: a collection of empties")
+    source_object: PointerProperty(name="Source", type=bpy.types.Object,
+                                   description="The unlabeled markers: an empty, a C3D armature or a "
+                                   "point-cache mesh")
+    template_kind: EnumProperty(
+        name="Template",
+        items=(("RIG", "Rig", "An armature in rest pose with marker empties parented to its bones"),
+               ("FILE", "File", "A static capture (C3D/TRC) with a marker-set file, or a marker-set "
+                "file with rest positions")),
+        default="RIG",
+    )
+    rig: PointerProperty(name="Rig", type=bpy.types.Object, poll=_is_armature,
+                         description="Template armature: marker empties parented to its bones give "
+                         "the marker set and rest positions. It is never changed")
+    template_path: StringProperty(name="Static", subtype="FILE_PATH",
+                                  description="A labeled static capture (C3D or TRC), or a marker-set "
+                                  "JSON file with rest_positions")
+    markerset_path: StringProperty(name="Marker set", subtype="FILE_PATH",
+                                   description="Marker-set JSON: segments, their parents and the "
+                                   "segment of each marker")
+    method: EnumProperty(name="Method", items=METHOD_ITEMS, default=DEFAULT_METHOD)
+    som: PointerProperty(type=MOCAPLABEL_PG_som_params)
+    robust: PointerProperty(type=MOCAPLABEL_PG_robust_params)
+    seed: IntProperty(name="Seed", min=0, default=0, description="Seed of the method's random choices, "
+                      "so a run can be repeated exactly")
+    make_armature: BoolProperty(name="Animate armature", default=True,
+                                description="Also write a new armature that follows the labeled markers")
+    show_parameters: BoolProperty(name="Parameters", default=False)
+
+    # The last run, kept so the panel can show it after redraws and reloads.
+    results: CollectionProperty(type=MOCAPLABEL_PG_marker_result)
+    results_index: IntProperty()
+    result_summary: StringProperty(name="Summary")
+    result_collection: PointerProperty(name="Labeled markers", type=bpy.types.Collection)
+    result_armature: PointerProperty(name="Animated armature", type=bpy.types.Object)
+
+    def source(self):
+        """The chosen source datablock, or None."""
+        return self.source_collection if self.source_kind == "COLLECTION" else self.source_object
+
+    def method_params(self) -> dict:
+        """The chosen method's parameters by native name (for labeling.make_params)."""
+        group = getattr(self, self.method)
+        return {name: getattr(group, name) for name in type(group).fields}
+
+
+classes = (
+    MOCAPLABEL_PG_som_params,
+    MOCAPLABEL_PG_robust_params,
+    MOCAPLABEL_PG_marker_result,
+    MOCAPLABEL_PG_settings,
+)
+

@@ -1,0 +1,31 @@
+"""Registers the add-on's classes in order (property groups before the
+operators and panels that use them) and unregisters them in reverse."""
+
+from __future__ import annotations
+
+import bpy
+from bpy.props import PointerProperty
+
+from . import ops_io, ops_label, ops_template, panels, properties
+
+classes = (
+    *properties.classes,
+    *ops_label.classes,
+    *ops_template.classes,
+    *ops_io.classes,
+    *panels.classes,
+)
+
+
+def register():
+    for cls in classes:
+        bpy.utils.register_class(cls)
+    bpy.types.Scene.mocaplabel = PointerProperty(type=properties.MOCAPLABEL_PG_settings)
+    ops_io.register_menus()
+
+
+def unregister():
+    ops_io.unregister_menus()
+    del bpy.types.Scene.mocaplabel
+    for cls in reversed(classes):
+        bpy.utils.unregister_class(cls)
