@@ -122,26 +122,11 @@ def save_atomically(path: str) -> None:
             os.remove(tmp)
 
 
-def export_atomically(path: str, capture) -> None:
-    """Writes the labeled markers through a temporary name with the same extension."""
-    from . import labeled_export
-
-    path = os.path.abspath(path)
-    stem, ext = os.path.splitext(path)
-    tmp = f"{stem}.{os.getpid()}.tmp{ext}"
-    try:
-        labeled_export.write_labeled(tmp, capture)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-
-
 def run(args: argparse.Namespace, log=print) -> None:
     """The label command (raises on failure)."""
     import bpy
 
-    from . import axes, ops_label, pipeline, scene_sources
+    from . import axes, labeled_export, ops_label, pipeline, scene_sources
 
     scene = bpy.context.scene
     if args.source:
@@ -163,7 +148,8 @@ def run(args: argparse.Namespace, log=print) -> None:
     if args.export:
         labeled = result.markers_only()
         up_axis = take.capture.meta.get("file_up_axis", "Z")
-        export_atomically(args.export, axes.capture_to_file_axes(labeled, up_axis))
+        # The native writers write atomically themselves (temporary file, then rename).
+        labeled_export.write_labeled(args.export, axes.capture_to_file_axes(labeled, up_axis))
         log(f"mocap_labeler: labeled markers written to {os.path.abspath(args.export)}")
     save_atomically(args.output)
     log(f"mocap_labeler: saved {os.path.abspath(args.output)}")

@@ -4,20 +4,10 @@ parented to the bones of an existing rig, or a new rig built from the markers.""
 from __future__ import annotations
 
 import bpy
-import numpy as np
 
-from . import pipeline
 from .errors import USER_ERRORS, user_message
 from .mocaplabel import load_markerset
 from .modes import object_mode
-
-
-def nearest_sample(times, frame: float) -> int:
-    """Index of the take's sample closest to a scene frame."""
-    times = np.asarray(times, dtype=np.float64)
-    if times.size == 0:
-        raise ValueError("the source has no samples")
-    return int(np.argmin(np.abs(times - frame)))
 
 
 class MOCAPLABEL_OT_create_marker_template(bpy.types.Operator):
@@ -69,9 +59,8 @@ class MOCAPLABEL_OT_create_rig_from_markers(bpy.types.Operator):
         try:
             markerset = load_markerset(bpy.path.abspath(settings.markerset_path))
             with object_mode(context):
-                take = pipeline.take_from_source(scene, settings.source())
-                sample = nearest_sample(take.times, scene.frame_current)
-                rig = rig_template.create_rig_from_markers(scene, take.capture, markerset, sample)
+                rig = rig_template.create_rig_from_markers(scene, settings.source(), markerset,
+                                                           scene.frame_current)
         except USER_ERRORS as e:
             self.report({"ERROR"}, user_message(e))
             return {"CANCELLED"}

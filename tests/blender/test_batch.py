@@ -1,0 +1,95 @@
+"""The batch command as users run it: a fresh Blender with only the unzipped
+add-on, `--python-expr "import mocap_labeler.batch as b; b.main()" -- label ...`."""
+
+import bpy
+import numpy as np
+import pytest
+
+from blender_subprocess import run_batch, unzip_addon
+from conftest import FIXTURES
+from fixture_scenes import procedural_take
+
+RIG_SCENE = FIXTURES / "04_rig_with_markers.blend"
+
+
+@pytest.fixture(scope="module")
+def user_scripts(tmp_path_factory):
+    return unzip_addon(tmp_path_factory.mktemp("batch") / "user")
+
+
+def blend_contents(path):
+    """(object names, collection names) of a .blend, read without opening it."""
+    with bpy.data.libraries.load(str(path)) as (src, _dst):
+        return set(src.objects), set(src.collections)
+
+
+def test_label_scene_source_with_rig_and_export(user_scripts, tmp_path):
+    out, trc = tmp_path / "labeled.blend", tmp_path / "labeled.trc"
+    done = run_batch(["label", "--source", "Unlabeled", "--rig", "Rig", "-o", str(out), "--export", str(trc)],
+                     user_scripts, blend=RIG_SCENE)
+    assert done.returncode == 0, done.stderr
+    assert "labeled" in done.stdout and str(out) in done.stdout
+    objects, collections = blend_contents(out)
+    assert "Unlabeled labeled" in collections
+    assert "Unlabeled skeleton" in objects
+    assert "Rig" in objects and "Unlabeled" in collections  # the sources are kept
+    from mocap_labeler.mocaplabel import io
+
+    labeled = io.read_capture(str(trc))
+    assert sorted(labeled.labels) == sorted(procedural_take.MARKER_NAMES)
+    assert labeled.frames == 160 and labeled.rate == pytest.approx(100.0)
+    assert labeled.present().mean() > 0.9
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["labeled.blend", "labeled.trc"]
+
+
+def test_label_file_input_with_static_template(user_scripts, tmp_path):
+    from mocap_labeler.mocaplabel import io, scenarios, synthetic
+
+    take = synthetic.make_take("full", frames=90, rate=60.0, tpose_frames=20, seed=3)
+    raw = scenarios.make_raw(scenarios.random_gaps(take.truth, share=0.03, rng=1), rng=2)
+    capture = raw.as_capture(60.0, rng=3)
+    io.write_capture(str(tmp_path / "take.c3d"), capture)
+    synthetic.write_markerset_json(str(tmp_path / "template.json"), "full")
+    out, c3d = tmp_path / "out.blend", tmp_path / "labeled.c3d"
+    done = run_batch(["label", str(tmp_path / "take.c3d"), "-o", str(out), "--template",
+                      str(tmp_path / "template.json"), "--export", str(c3d)], user_scripts, cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    labeled = io.read_capture(str(c3d))
+    assert labeled.labels == list(take.markerset.marker_names)
+    assert labeled.frames == 90 and labeled.rate == pytest.approx(60.0)
+    # Labeled right: each marker column holds that marker's true positions.
+    truth = take.truth
+    seen = labeled.present()
+    err = np.linalg.norm(labeled.points[seen] - truth[seen], axis=1)
+    assert (err < 1e-3).mean() > 0.95
+    assert seen.mean() > 0.9
+
+
+def test_usage_errors_exit_2_with_the_reason(user_scripts, tmp_path):
+    out = tmp_path / "out.blend"
+    done = run_batch(["label", "-o", str(out), "--rig", "Rig"], user_scripts)
+    assert done.returncode == 2
+    assert "give either an INPUT file or --source NAME" in done.stderr
+    done = run_batch(["label", "x.c3d", "-o", str(tmp_path / "out.txt"), "--rig", "Rig"], user_scripts)
+    assert done.returncode == 2 and "must be a .blend" in done.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_failed_run_exits_1_and_leaves_the_old_output(user_scripts, tmp_path):
+    out = tmp_path / "out.blend"
+    out.write_bytes(b"previous result")
+    done = run_batch(["label", "--source", "NoSuchTake", "--rig", "Rig", "-o", str(out)], user_scripts,
+                     blend=RIG_SCENE)
+    assert done.returncode == 1
+    assert "no object or collection named 'NoSuchTake'" in done.stderr
+    assert "Traceback" not in done.stderr
+    assert out.read_bytes() == b"previous result"
+    assert [p.name for p in tmp_path.iterdir()] == ["out.blend"]
+
+
+def test_missing_input_file_is_named(user_scripts, tmp_path):
+    done = run_batch(["label", str(tmp_path / "missing.trc"), "-o", str(tmp_path / "o.blend"), "--template",
+                      str(tmp_path / "t.json")], user_scripts)
+    assert done.returncode == 1
+    assert "missing.trc" in done.stderr and "Traceback" not in done.stderr
+    assert list(tmp_path.iterdir()) == []

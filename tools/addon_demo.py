@@ -1,0 +1,68 @@
+"""The add-on half of `make demo`: labels the embedded synthetic sample through
+the documented batch command, into build/demo/labeled.blend.
+
+    PYTHONPATH=build/python /usr/bin/python3 tools/addon_demo.py [BUILD_DIR]
+
+Writes the unlabeled take (C3D) and its template (marker-set JSON with rest
+positions) from mocaplabel.synthetic, installs the add-on zip into
+build/demo/scripts/addons (as a user unzips it), then runs exactly
+
+    blender -b --factory-startup --python-expr "import mocap_labeler.batch as b; b.main()" -- \\
+        label take.c3d -o labeled.blend --template template.json --export labeled.c3d
+"""
+
+from __future__ import annotations
+
+import os
+import pathlib
+import shutil
+import subprocess
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests" / "blender"))
+from stage_addon import build_zip, install_zip  # noqa: E402
+
+
+def write_sample(folder: pathlib.Path) -> tuple[pathlib.Path, pathlib.Path]:
+    """The synthetic walk as a raw unlabeled capture (gaps, shuffled fragments)."""
+    from mocaplabel import io, scenarios, synthetic
+
+    take = synthetic.make_take("full", frames=300, rate=60.0, seed=0)
+    raw = scenarios.make_raw(scenarios.random_gaps(take.truth, share=0.03, rng=1), rng=2)
+    take_path, template_path = folder / "take.c3d", folder / "template.json"
+    io.write_capture(str(take_path), raw.as_capture(take.rate, rng=3))
+    synthetic.write_markerset_json(str(template_path), "full")
+    return take_path, template_path
+
+
+def main(argv: list[str]) -> int:
+    build_dir = (pathlib.Path(argv[0]) if argv else ROOT / "build").resolve()
+    blender = shutil.which("blender")
+    if not blender:
+        print("blender is not installed (make deps installs it)", file=sys.stderr)
+        return 1
+    demo = build_dir / "demo"
+    demo.mkdir(parents=True, exist_ok=True)
+    take_path, template_path = write_sample(demo)
+    user_scripts = demo / "scripts"
+    install_zip(build_zip(build_dir, demo / "dist"), user_scripts / "addons")
+    out, export = demo / "labeled.blend", demo / "labeled.c3d"
+    env = dict(os.environ, BLENDER_USER_SCRIPTS=str(user_scripts))
+    env.pop("PYTHONPATH", None)  # the installed add-on, as a user has it
+    cmd = [blender, "-b", "--factory-startup", "--python-expr", "import mocap_labeler.batch as b; b.main()",
+           "--", "label", str(take_path), "-o", str(out), "--template", str(template_path),
+           "--export", str(export)]
+    done = subprocess.run(cmd, env=env, capture_output=True, text=True)
+    for line in done.stdout.splitlines():
+        if line.startswith("mocap_labeler:"):
+            print(line)
+    if done.returncode != 0:
+        print(done.stderr, file=sys.stderr, end="")
+        return done.returncode
+    print(f"Labeled scene: {out}  (open it with: blender {out})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
