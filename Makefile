@@ -40,6 +40,7 @@ test-blender:
 
 demo: build
 	$(PYTHON) -m mocaplabel demo
+	$(PYTHON) tools/addon_demo.py $(BUILD)
 
 bench: build
 	$(PYTHON) bench/speed.py

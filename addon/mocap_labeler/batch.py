@@ -128,6 +128,10 @@ def run(args: argparse.Namespace, log=print) -> None:
 
     from . import axes, labeled_export, ops_label, pipeline, scene_sources
 
+    if args.input and not bpy.data.filepath:
+        # No scene was opened: label into an empty file, not the factory cube.
+        bpy.ops.wm.read_homefile(use_empty=True)
+        ensure_enabled()  # in case the home file's preferences left it out
     scene = bpy.context.scene
     if args.source:
         take = pipeline.take_from_source(scene, scene_sources.find_source(scene, args.source))
