@@ -35,3 +35,11 @@ def install_zip(zip_path: pathlib.Path, addons_dir: pathlib.Path) -> pathlib.Pat
     if not (target / "__init__.py").is_file():
         raise SystemExit(f"{zip_path} does not hold a mocap_labeler/ folder at its top")
     return target
+
+
+def stage_addon(addons_dir: pathlib.Path, build_dir: pathlib.Path) -> pathlib.Path:
+    """Zip an existing build and unzip it into addons_dir (what run_blender_script.py uses)."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory(prefix="mocaplabel-zip-") as tmp:
+        return install_zip(build_zip(build_dir, pathlib.Path(tmp)), addons_dir)
