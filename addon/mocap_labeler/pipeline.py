@@ -67,7 +67,29 @@ def take_from_source(scene, source) -> Take:
     from . import scene_sources
 
     capture, info = scene_sources.capture_from_source(source, scene)
+    capture = with_file_timing(capture, source)
     return Take(capture=capture, times=np.asarray(info.times, dtype=np.float64), name=source.name, info=info)
+
+
+def _timing_holder(source):
+    """The datablock carrying a take's file timing: the source, or an empty's collection."""
+    if PROP_RATE in source.keys():
+        return source
+    for collection in getattr(source, "users_collection", ()):
+        if PROP_RATE in collection.keys():
+            return collection
+    return None
+
+
+def with_file_timing(capture: Capture, source) -> Capture:
+    """A take imported (or labeled) by this add-on keeps its file's rate, first
+    frame number and up axis, stored on its collection, through later runs."""
+    holder = _timing_holder(source)
+    if holder is None:
+        return capture
+    meta = dict(capture.meta, file_up_axis=str(holder.get(PROP_UP_AXIS, "Z")))
+    return dataclasses.replace(capture, rate=float(holder[PROP_RATE]),
+                               first_frame=int(holder.get(PROP_FIRST_FRAME, capture.first_frame)), meta=meta)
 
 
 def read_capture_file(path: str) -> Capture:

@@ -70,9 +70,34 @@ def test_usage_errors_exit_2_with_the_reason(user_scripts, tmp_path):
     done = run_batch(["label", "-o", str(out), "--rig", "Rig"], user_scripts)
     assert done.returncode == 2
     assert "give either an INPUT file or --source NAME" in done.stderr
-    done = run_batch(["label", "x.c3d", "-o", str(tmp_path / "out.txt"), "--rig", "Rig"], user_scripts)
-    assert done.returncode == 2 and "must be a .blend" in done.stderr
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("argv, reason", [
+    (["label", "x.c3d", "-o", "out.txt", "--rig", "R"], "must be a .blend"),
+    (["label", "x.c3d", "--source", "S", "-o", "o.blend", "--rig", "R"], "not both"),
+    (["label", "x.c3d", "-o", "o.blend"], "--rig ARMATURE or --template"),
+    (["label", "x.c3d", "-o", "o.blend", "--rig", "R", "--template", "t.json"], "--rig ARMATURE or --template"),
+    (["label", "x.c3d", "-o", "o.blend", "--rig", "R", "--export", "o.exr"], "writes .c3d or .trc"),
+    (["label", "x.c3d", "-o", "o.blend", "--rig", "R", "--param", "sigma"], "KEY=VALUE"),
+    (["label", "x.c3d", "-o", "o.blend", "--rig", "R", "--method", "magic"], "invalid choice"),
+    (["relabel"], "invalid choice"),
+])
+def test_command_line_checks(argv, reason):
+    from mocap_labeler import batch
+
+    with pytest.raises(batch.UsageError, match=reason):
+        batch.parse_args(argv)
+
+
+def test_command_line_takes_params_and_blender_args():
+    from mocap_labeler import batch
+
+    argv = ["blender", "-b", "--python-expr", "x", "--", "label", "t.trc", "-o", "o.blend", "--template",
+            "s.trc", "--markerset", "m.json", "--method", "som", "--param", "sigma=0.5", "--param", "lpm = 3"]
+    args = batch.parse_args(batch.script_args(argv))
+    assert (args.input, args.output, args.template, args.markerset) == ("t.trc", "o.blend", "s.trc", "m.json")
+    assert args.method == "som" and args.params == {"sigma": "0.5", "lpm": "3"}
 
 
 def test_failed_run_exits_1_and_leaves_the_old_output(user_scripts, tmp_path):
@@ -87,9 +112,13 @@ def test_failed_run_exits_1_and_leaves_the_old_output(user_scripts, tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["out.blend"]
 
 
-def test_missing_input_file_is_named(user_scripts, tmp_path):
-    done = run_batch(["label", str(tmp_path / "missing.trc"), "-o", str(tmp_path / "o.blend"), "--template",
-                      str(tmp_path / "t.json")], user_scripts)
-    assert done.returncode == 1
-    assert "missing.trc" in done.stderr and "Traceback" not in done.stderr
+def test_missing_input_file_is_named(empty_scene, tmp_path):
+    from mocap_labeler import batch
+    from mocap_labeler.errors import USER_ERRORS, user_message
+
+    args = batch.parse_args(["label", str(tmp_path / "missing.trc"), "-o", str(tmp_path / "o.blend"),
+                             "--template", str(tmp_path / "t.json")])
+    with pytest.raises(USER_ERRORS) as error:
+        batch.run(args, log=lambda _line: None)
+    assert "missing.trc" in user_message(error.value)
     assert list(tmp_path.iterdir()) == []

@@ -34,19 +34,41 @@ def labeled_rig_scene():
     before = animation_snapshot()
     names_before = object_names()
     settings = set_up_label(scene)
+    # The same run through the bpy-free pipeline, to compare the written scene with.
+    from mocap_labeler import pipeline
+
+    job = pipeline.LabelJob(pipeline.take_from_source(scene, settings.source()),
+                            pipeline.template_model(rig=settings.rig))
+    job.run()
+    expected = job.result().markers_only()
     result = bpy.ops.mocaplabel.label()
     return {"scene": scene, "result": result, "before": before, "names_before": names_before,
-            "settings": settings}
+            "expected": expected}
 
 
-def test_label_finishes_and_labels_the_take_right(labeled_rig_scene):
+def test_label_writes_exactly_what_the_labeler_decided(labeled_rig_scene):
     assert labeled_rig_scene["result"] == {"FINISHED"}
+    from mocap_labeler.rig_template import marker_label
+
+    expected = labeled_rig_scene["expected"]
+    times = make_fixtures.sample_times(100.0)
+    empties = {marker_label(ob): ob for ob in bpy.context.scene.mocaplabel.result_collection.objects}
+    for m, name in enumerate(expected.labels):
+        seen = np.isfinite(expected.points[:, m]).all(axis=1)
+        key_t, key_p = location_keys(empties[name])
+        assert np.array_equal(key_t, times[seen]), name
+        assert np.abs(key_p - expected.points[seen, m]).max(initial=0) < 1e-6, name
+
+
+def test_labels_are_right_on_the_synthetic_take(labeled_rig_scene):
     settings = bpy.context.scene.mocaplabel
     truth = truth_in_marker_order(4)
     times = make_fixtures.sample_times(100.0)
     right, wrong = labeled_share_right(settings.result_collection, truth, procedural_take.MARKER_NAMES, times)
-    assert right > 0.97, f"only {right:.1%} of the samples labeled right"
-    assert wrong < 0.01, f"{wrong:.1%} of the labeled keys are wrong"
+    # A broken hand-over (labels shuffled, columns crossed, frames shifted) gets a
+    # few percent right. The labeler itself is judged in its own tests and benchmarks.
+    assert right > 0.85, f"only {right:.1%} of the samples labeled right"
+    assert wrong < 0.15, f"{wrong:.1%} of the labeled keys are wrong"
 
 
 def test_one_empty_per_marker_keyed_only_where_labeled(labeled_rig_scene):
@@ -84,11 +106,15 @@ def test_armature_follows_the_markers(labeled_rig_scene):
     assert all(len(fc.keyframe_points) == make_fixtures.FRAMES for fc in curves)
     # At a frame in the walk, the pelvis bone sits where its markers say it does.
     scene = bpy.context.scene
+    start = scene.frame_current
     scene.frame_set(80)
+    try:
+        head = np.array(arm.matrix_world @ arm.pose.bones["pelvis"].head)
+    finally:
+        scene.frame_set(start)  # the other checks compare the scene at its start frame
     truth = procedural_take.truth(make_fixtures.FRAMES, make_fixtures.RATE)
     names = procedural_take.MARKER_NAMES
     pelvis = [names.index(n) for n in ("RASI", "LASI", "SACR")]
-    head = np.array(arm.matrix_world @ arm.pose.bones["pelvis"].head)
     rest_head = np.array(rig.data.bones["pelvis"].head_local)
     rest_markers = procedural_take.rest_positions()[pelvis]
     moved = truth[79, pelvis].mean(axis=0) - rest_markers.mean(axis=0)
@@ -128,7 +154,7 @@ def test_rig_without_markers_is_reported():
         bpy.data.objects.remove(ob)
     before = object_names()
     set_up_label(scene)
-    with pytest.raises(RuntimeError, match="the rig has no marker empties parented to bones"):
+    with pytest.raises(RuntimeError, match="(?i)the rig has no marker empties parented to bones"):
         bpy.ops.mocaplabel.label()
     assert object_names() == before
 
@@ -139,7 +165,7 @@ def test_empty_source_is_reported():
     scene.collection.children.link(empty)
     before = object_names()
     set_up_label(scene, source="Nothing")
-    with pytest.raises(RuntimeError, match="holds no empties"):
+    with pytest.raises(RuntimeError, match="(?i)holds no empties"):
         bpy.ops.mocaplabel.label()
     assert object_names() == before
 
