@@ -79,14 +79,14 @@ class MOCAPLABEL_OT_export_labeled(bpy.types.Operator, ExportHelper):
         # Scripts may name any collection, so only an empty file has nothing to offer.
         return len(bpy.data.collections) > 0
 
-    def check(self, context):
-        # Keep the extension in step with the chosen format.
-        self.filename_ext = "." + self.file_format.lower()
-        stem, ext = os.path.splitext(self.filepath)
-        if ext.lower() != self.filename_ext:
-            self.filepath = (stem if ext.lower() in (".c3d", ".trc") else self.filepath) + self.filename_ext
-            return True
-        return False
+    def check(self, _context):
+        # Keep the file name's extension in step with the chosen format.
+        ext = "." + self.file_format.lower()
+        stem, old = os.path.splitext(self.filepath)
+        if old.lower() == ext:
+            return False
+        self.filepath = (stem if old.lower() in (".c3d", ".trc") else self.filepath) + ext
+        return True
 
     def execute(self, context):
         collection = _export_collection(context, self.collection)
