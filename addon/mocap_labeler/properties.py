@@ -19,7 +19,7 @@ from .mocaplabel import _core
 from .mocaplabel.labeling import DEFAULT_METHOD
 
 # Shown first, in the paper's order; any other native parameter follows alphabetically.
-PREFERRED_ORDER = ("epsilon", "sigma", "lpm", "iterations")
+PREFERRED_ORDER = ("epsilon", "sigma", "lpm", "max_iterations", "iterations")
 
 METHOD_ITEMS = (
     ("robust", "Robust", "Tracks fragments and the skeleton frame to frame; copes with gaps and "

@@ -197,3 +197,23 @@ def test_worker_thread_reports_progress():
     assert worker.error is None
     assert worker.total > 0 and worker.done == worker.total
     assert worker.job.labeling.labels.shape[0] == make_fixtures.FRAMES
+
+
+def _has_som():
+    from mocap_labeler import properties
+
+    return properties.native_defaults("som") is not None
+
+
+@pytest.mark.skipif(not _has_som(), reason="this build has no SOM method")
+def test_panel_parameters_reach_the_native_method():
+    scene = open_fixture("04_rig_with_markers")
+    settings = set_up_label(scene, method="som")
+    settings.som.epsilon = 5.0  # outside (0, 1]: the native check must see the panel's value
+    before = object_names()
+    with pytest.raises(RuntimeError, match="epsilon"):
+        bpy.ops.mocaplabel.label()
+    assert object_names() == before
+    settings.som.epsilon = type(settings.som).bl_rna.properties["epsilon"].default
+    assert bpy.ops.mocaplabel.label() == {"FINISHED"}
+    assert len(settings.results) == len(procedural_take.MARKER_NAMES)
