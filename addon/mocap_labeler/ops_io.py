@@ -28,6 +28,37 @@ def import_capture(scene, path: str, fit_scene: bool = True):
     return collection
 
 
+def point_cache_path(path: str) -> str:
+    """Where the point cache of an imported file goes: beside it, named after it."""
+    return os.path.splitext(path)[0] + ".mocaplabel.pc2"
+
+
+def import_point_cache(scene, path: str, fit_scene: bool = True):
+    """Creates a mesh with one vertex per trajectory, moved by a Mesh Cache
+    modifier reading a PC2 file written beside the capture (NaN where a
+    trajectory is not seen). Lighter than empties for long, fragmented takes.
+    Returns the new object."""
+    from .mocaplabel import io
+
+    take = pipeline.take_from_file(scene, path, fit_scene=fit_scene)
+    capture = take.capture
+    cache = point_cache_path(path)
+    io.write_capture(cache, capture)
+    mesh = bpy.data.meshes.new(take.name)
+    mesh.vertices.add(capture.columns)
+    ob = bpy.data.objects.new(take.name, mesh)
+    scene.collection.objects.link(ob)
+    mod = ob.modifiers.new("Point Cache", "MESH_CACHE")
+    mod.cache_format = "PC2"
+    mod.filepath = cache
+    # Sample i sits at scene frame times[i]: index = frame_scale * frame - frame_start.
+    scale = capture.rate / pipeline.scene_fps(scene)
+    mod.frame_scale = scale
+    mod.frame_start = scale * float(take.times[0])
+    pipeline.remember_timing(ob, take)
+    return ob
+
+
 class MOCAPLABEL_OT_import_capture(bpy.types.Operator, ImportHelper):
     """Import an unlabeled C3D or TRC capture as one keyed empty per trajectory, ready to label"""
 
@@ -39,18 +70,34 @@ class MOCAPLABEL_OT_import_capture(bpy.types.Operator, ImportHelper):
     fit_scene: BoolProperty(name="Match Scene Rate", default=True,
                             description="Set the scene's frame rate to the capture's (when it is a whole "
                             "number) and its frame range to the take")
+    import_as: EnumProperty(
+        name="Import As",
+        items=(("EMPTIES", "Empties", "One keyed empty per trajectory, in a new collection"),
+               ("POINT_CACHE", "Point Cache Mesh", "One mesh vertex per trajectory, moved by a Mesh Cache "
+                "modifier reading a .mocaplabel.pc2 file written beside the capture")),
+        default="EMPTIES",
+    )
 
     def execute(self, context):
+        settings = context.scene.mocaplabel
         try:
             with object_mode(context):
-                collection = import_capture(context.scene, self.filepath, fit_scene=self.fit_scene)
+                if self.import_as == "POINT_CACHE":
+                    ob = import_point_cache(context.scene, self.filepath, fit_scene=self.fit_scene)
+                else:
+                    collection = import_capture(context.scene, self.filepath, fit_scene=self.fit_scene)
         except USER_ERRORS as e:
             self.report({"ERROR"}, user_message(e))
             return {"CANCELLED"}
-        settings = context.scene.mocaplabel
-        settings.source_kind = "COLLECTION"
-        settings.source_collection = collection
-        self.report({"INFO"}, f"Imported {len(collection.objects)} trajectories into '{collection.name}'")
+        if self.import_as == "POINT_CACHE":
+            settings.source_kind = "OBJECT"
+            settings.source_object = ob
+            self.report({"INFO"}, f"Imported {len(ob.data.vertices)} trajectories as the point cache "
+                        f"'{ob.name}' ({ob.modifiers[0].filepath})")
+        else:
+            settings.source_kind = "COLLECTION"
+            settings.source_collection = collection
+            self.report({"INFO"}, f"Imported {len(collection.objects)} trajectories into '{collection.name}'")
         return {"FINISHED"}
 
 

@@ -43,6 +43,28 @@ def test_import_makes_one_keyed_empty_per_trajectory(empty_scene, y_up_take):
         assert np.abs(key_p - raw.points[seen[:, c], c]).max() < 1e-3
 
 
+def test_import_as_point_cache_reads_back_the_same_take(empty_scene, y_up_take):
+    from mocap_labeler import pipeline
+
+    raw = y_up_take["raw"]
+    path = str(y_up_take["path"])
+    assert bpy.ops.mocaplabel.import_capture(filepath=path, import_as="POINT_CACHE") == {"FINISHED"}
+    ob = empty_scene.mocaplabel.source_object
+    assert ob is not None and ob.type == "MESH" and len(ob.data.vertices) == raw.columns
+    assert ob.modifiers[0].type == "MESH_CACHE"
+    take = pipeline.take_from_source(empty_scene, ob)
+    assert take.capture.rate == pytest.approx(50.0)
+    assert np.allclose(take.times, empty_scene.frame_start + np.arange(raw.frames))
+    seen = raw.present()
+    assert np.array_equal(take.capture.present(), seen)
+    assert np.abs(take.capture.points[seen] - raw.points[seen]).max() < 1e-3
+    # Labeling works on it like on empties.
+    settings = empty_scene.mocaplabel
+    settings.template_kind = "FILE"
+    settings.template_path = str(y_up_take["template"])
+    assert bpy.ops.mocaplabel.label() == {"FINISHED"}
+
+
 def test_import_of_a_missing_file_is_reported(empty_scene, tmp_path):
     with pytest.raises(RuntimeError, match="nothing.c3d"):
         bpy.ops.mocaplabel.import_capture(filepath=str(tmp_path / "nothing.c3d"))
