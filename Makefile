@@ -10,7 +10,7 @@ APT_PACKAGES := cmake g++ make libeigen3-dev pybind11-dev libopenexr-dev libgtes
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 export PYTHONPATH := $(CURDIR)/$(BUILD)/python
 
-.PHONY: all deps build test test-cpp test-python test-blender demo bench clean
+.PHONY: all deps build addon test test-cpp test-python test-blender demo bench clean
 
 all: build
 
@@ -26,6 +26,10 @@ deps:
 build: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=$(PYTHON)
 	cmake --build $(BUILD) -j $(JOBS)
+
+# The installable add-on zip in dist/ (see build_addon.py).
+addon: build
+	$(PYTHON) build_addon.py --no-build --build-dir $(BUILD)
 
 test: build test-cpp test-python test-blender
 

@@ -24,16 +24,35 @@ sys.path.insert(0, str(ROOT / "tests" / "blender"))
 from stage_addon import build_zip, install_zip  # noqa: E402
 
 
-def write_sample(folder: pathlib.Path) -> tuple[pathlib.Path, pathlib.Path]:
-    """The synthetic walk as a raw unlabeled capture (gaps, shuffled fragments)."""
+def write_sample(folder: pathlib.Path):
+    """The synthetic walk as a raw unlabeled capture (gaps, shuffled fragments);
+    returns the file paths and the truth (markers in set order, NaN in gaps)."""
     from mocaplabel import io, scenarios, synthetic
 
     take = synthetic.make_take("full", frames=300, rate=60.0, seed=0)
-    raw = scenarios.make_raw(scenarios.random_gaps(take.truth, share=0.03, rng=1), rng=2)
+    truth = scenarios.random_gaps(take.truth, share=0.03, rng=1)
+    raw = scenarios.make_raw(truth, rng=2)
     take_path, template_path = folder / "take.c3d", folder / "template.json"
     io.write_capture(str(take_path), raw.as_capture(take.rate, rng=3))
     synthetic.write_markerset_json(str(template_path), "full")
-    return take_path, template_path
+    return take_path, template_path, truth
+
+
+def accuracy(export: pathlib.Path, truth) -> str:
+    """How many of the truth's samples the exported labeled markers hold in the
+    right column (to the C3D's precision), and how many written samples are wrong."""
+    import numpy as np
+    from mocaplabel import io
+
+    labeled = io.read_capture(str(export))
+    seen_truth = np.isfinite(truth).all(axis=2)
+    seen = labeled.present()
+    close = np.zeros_like(seen)
+    both = seen & seen_truth
+    close[both] = np.linalg.norm(labeled.points[both] - truth[both], axis=1) < 1e-3
+    right = close.sum() / max(seen_truth.sum(), 1)
+    wrong = (seen & ~close).sum() / max(seen.sum(), 1)
+    return f"labels right for {100 * right:.1f} % of the marker samples; {100 * wrong:.1f} % of written samples wrong"
 
 
 def main(argv: list[str]) -> int:
@@ -44,7 +63,7 @@ def main(argv: list[str]) -> int:
         return 1
     demo = build_dir / "demo"
     demo.mkdir(parents=True, exist_ok=True)
-    take_path, template_path = write_sample(demo)
+    take_path, template_path, truth = write_sample(demo)
     user_scripts = demo / "scripts"
     install_zip(build_zip(build_dir, demo / "dist"), user_scripts / "addons")
     out, export = demo / "labeled.blend", demo / "labeled.c3d"
@@ -60,6 +79,7 @@ def main(argv: list[str]) -> int:
     if done.returncode != 0:
         print(done.stderr, file=sys.stderr, end="")
         return done.returncode
+    print(f"Add-on batch run: {accuracy(export, truth)}")
     print(f"Labeled scene: {out}  (open it with: blender {out})")
     return 0
 
