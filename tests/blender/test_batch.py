@@ -122,3 +122,31 @@ def test_missing_input_file_is_named(empty_scene, tmp_path):
         batch.run(args, log=lambda _line: None)
     assert "missing.trc" in user_message(error.value)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_real_walk_labeled_from_its_static_trial(user_scripts, tmp_path):
+    """OpenSim's subject 1 (Y-up, millimetres, 60 Hz): the walk labeled against the
+    static trial, exported and compared with the lab's own labels."""
+    from conftest import SHARED_DATA
+
+    data = SHARED_DATA / "opensim"
+    if not (data / "subject01_walk1.trc").is_file():
+        pytest.skip(f"no shared data at {SHARED_DATA}")
+    from mocap_labeler.mocaplabel import io
+
+    out, trc = tmp_path / "walk.blend", tmp_path / "walk_labeled.trc"
+    done = run_batch(["label", str(data / "subject01_walk1.trc"), "-o", str(out), "--template",
+                      str(data / "subject01_static.trc"), "--markerset", str(data / "full_body_41.markerset.json"),
+                      "--export", str(trc)], user_scripts)
+    assert done.returncode == 0, done.stderr
+    source, labeled = io.read_capture(str(data / "subject01_walk1.trc")), io.read_capture(str(trc))
+    assert (labeled.frames, labeled.rate, labeled.first_frame, labeled.up_axis) == \
+        (source.frames, source.rate, source.first_frame, source.up_axis)
+    right = total = 0
+    for m, name in enumerate(labeled.labels):
+        c = source.column(name)
+        seen = source.present()[:, c]
+        both = seen & labeled.present()[:, m]
+        right += int((np.linalg.norm(labeled.points[both, m] - source.points[both, c], axis=1) < 2e-3).sum())
+        total += int(seen.sum())
+    assert right / total > 0.9, f"{right / total:.1%} of the lab's samples labeled as the lab did"
