@@ -7,7 +7,7 @@ from .mocaplabel import Cancelled, MocapError
 
 # Raised for bad input by the scene layer and the core; anything else is a bug
 # and keeps its traceback.
-USER_ERRORS = (ValueError, MocapError, OSError, KeyError)
+USER_ERRORS = (ValueError, MocapError, OSError, KeyError, ReferenceError)
 
 
 def user_message(error: BaseException) -> str:
@@ -18,6 +18,9 @@ def user_message(error: BaseException) -> str:
         return f"file not found: {error.filename or error}"
     if isinstance(error, OSError) and error.filename:
         return f"{error.filename}: {error.strerror or error}"
+    if isinstance(error, ReferenceError):
+        # bpy raises it for data removed while a run still held it (the rig, the source).
+        return "an object or collection the run uses was deleted meanwhile; nothing was written"
     if isinstance(error, KeyError):
         return f"not found: {error.args[0] if error.args else error}"
     text = str(error).strip() or type(error).__name__

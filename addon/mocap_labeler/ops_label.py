@@ -83,10 +83,14 @@ class MOCAPLABEL_OT_label(bpy.types.Operator):
 
     _timer = None
     _worker = None
+    running = False  # one interactive run at a time (class-wide)
 
     @classmethod
     def poll(cls, context):
         settings = getattr(context.scene, "mocaplabel", None)
+        if cls.running:
+            cls.poll_message_set_safe("Labeling is already running (Esc cancels it)")
+            return False
         if settings is None or settings.source() is None:
             cls.poll_message_set_safe("Choose the unlabeled markers (Source) first")
             return False
@@ -120,6 +124,7 @@ class MOCAPLABEL_OT_label(bpy.types.Operator):
             return {"CANCELLED"}
         self._worker = _Worker(job)
         self._worker.thread.start()
+        MOCAPLABEL_OT_label.running = True
         wm = context.window_manager
         self._timer = wm.event_timer_add(0.1, window=context.window)
         wm.progress_begin(0, 1000)
@@ -161,6 +166,7 @@ class MOCAPLABEL_OT_label(bpy.types.Operator):
         self._stop(context)
 
     def _stop(self, context):
+        MOCAPLABEL_OT_label.running = False
         wm = context.window_manager
         if self._timer is not None:
             wm.event_timer_remove(self._timer)

@@ -224,6 +224,7 @@ class LabelJob:
         """Writes the labeled empties (and the animated armature) as new objects."""
         from . import scene_write
 
+        self._check_rig_alive()  # before writing anything, so a failure leaves nothing half done
         result = self.result()
         name = name or self.take.name
         labeled = result.markers_only()
@@ -238,6 +239,15 @@ class LabelJob:
             result.armature = scene_write.write_armature_animation(scene, self.rig, self.model, labeled,
                                                                    times, f"{name} skeleton")
         return result
+
+
+    def _check_rig_alive(self) -> None:
+        if self.rig is None:
+            return
+        try:
+            self.rig.name
+        except ReferenceError:
+            raise ValueError("the template rig was deleted while labeling; nothing was written") from None
 
 
 def remember_timing(collection, take: Take) -> None:

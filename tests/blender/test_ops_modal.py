@@ -74,3 +74,30 @@ def test_labeler_errors_arrive_as_reports_not_tracebacks():
     assert op.modal(bpy.context, TIMER) == {"CANCELLED"}
     kind, message = op.reports[-1]
     assert kind == {"ERROR"} and "no_such_parameter" in message
+
+
+def test_no_second_run_while_one_is_running():
+    scene = open_fixture("04_rig_with_markers")
+    set_up_label(scene)
+    assert bpy.ops.mocaplabel.label.poll()
+    MOCAPLABEL_OT_label.running = True
+    try:
+        assert not bpy.ops.mocaplabel.label.poll()
+    finally:
+        MOCAPLABEL_OT_label.running = False
+    assert bpy.ops.mocaplabel.label.poll()
+
+
+def test_deleted_rig_during_a_run_is_reported():
+    scene = open_fixture("04_rig_with_markers")
+    set_up_label(scene)
+    op = HandDriven(bpy.context)
+    op._worker.thread.start()
+    op._worker.thread.join(timeout=60)
+    scene.mocaplabel.rig = None
+    bpy.data.objects.remove(bpy.data.objects["Rig"])
+    before = object_names()
+    assert op.modal(bpy.context, TIMER) == {"CANCELLED"}
+    kind, message = op.reports[-1]
+    assert kind == {"ERROR"} and "deleted while labeling" in message
+    assert object_names() == before
