@@ -72,7 +72,8 @@ def manifest(version: str, platform: str) -> str:
         f'id = "{ADDON_ID}"',
         f'version = "{version}"',
         'name = "Mocap Labeler"',
-        'tagline = "Label unlabeled optical motion-capture markers and fit a skeleton"',
+        # At most 64 characters, no closing punctuation (the extension platform's rules).
+        'tagline = "Label optical mocap markers and fit a skeleton to them"',
         'maintainer = "Mocap Labeler developers"',
         'type = "add-on"',
         'tags = ["Animation", "Import-Export"]',
