@@ -38,10 +38,18 @@ def test_manifest_and_build_info_describe_this_build():
     info = json.loads(read_zip("mocap_labeler/build_info.json"))
     from mocap_labeler import build_check, mocaplabel
 
-    for line in ('schema_version = "1.0.0"', 'id = "mocap_labeler"', 'type = "add-on"',
-                 'blender_version_min = "4.2.0"', f'version = "{mocaplabel.__version__}"',
-                 f'platforms = ["{build_check.platform_tag()}"]'):
-        assert line in manifest
+    import tomllib
+
+    fields = tomllib.loads(manifest)
+    assert fields["schema_version"] == "1.0.0"
+    assert fields["id"] == "mocap_labeler" and fields["type"] == "add-on"
+    assert fields["version"] == mocaplabel.__version__
+    assert fields["blender_version_min"] == "4.2.0"
+    assert fields["platforms"] == [build_check.platform_tag()]
+    assert fields["license"] and all(lic.startswith("SPDX:") for lic in fields["license"])
+    for key in ("name", "tagline", "maintainer"):
+        assert isinstance(fields[key], str) and fields[key]
+    assert len(fields["tagline"]) <= 64 and fields["tagline"][-1].isalnum()
     assert info["version"] == mocaplabel.__version__
     assert info["python"] == f"{sys.version_info[0]}.{sys.version_info[1]}"
     assert info["platform"] == build_check.platform_tag()
