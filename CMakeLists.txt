@@ -59,7 +59,8 @@ if(MOCAPLABEL_BUILD_TESTS)
   find_package(GTest REQUIRED)
   file(GLOB_RECURSE MOCAPLABEL_TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/cpp/*.cpp)
   add_executable(mocaplabel_tests ${MOCAPLABEL_TEST_SOURCES})
-  target_include_directories(mocaplabel_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cpp)
+  # native/src too: unit tests may use private helpers (e.g. the C3D number formats).
+  target_include_directories(mocaplabel_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cpp ${PROJECT_SOURCE_DIR}/native/src)
   target_link_libraries(mocaplabel_tests PRIVATE mocaplabel_core GTest::gtest GTest::gtest_main)
   target_compile_definitions(mocaplabel_tests PRIVATE
     MOCAPLABEL_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
@@ -69,12 +70,15 @@ if(MOCAPLABEL_BUILD_TESTS)
 endif()
 
 if(MOCAPLABEL_FUZZ)
+  # The readers under test live in the core: instrument it for coverage and sanitizers too.
+  # -fno-sanitize-recover: undefined behaviour stops the run like a crash, so the fuzzer reports it.
+  target_compile_options(mocaplabel_core PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
   file(GLOB MOCAPLABEL_FUZZ_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/native/fuzz/*.cpp)
   foreach(src ${MOCAPLABEL_FUZZ_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE mocaplabel_core)
-    target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
     target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   endforeach()
 endif()

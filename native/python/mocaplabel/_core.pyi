@@ -44,7 +44,51 @@ class Labeling:
     iterations: np.ndarray   # (frames,) int32
 
 # --- som --------------------------------------------------------------------
+class SomParams:
+    """epsilon (winner's learning rate), sigma (neighbourhood, metres; also the
+    confidence scale), lpm (others' rate / epsilon), max_iterations per frame,
+    tolerance (metres of the largest neuron move that counts as converged)."""
+    def __init__(self, epsilon: float = 0.049, sigma: float = 0.03, lpm: float = 0.4,
+                 max_iterations: int = 50, tolerance: float = 1e-4, symmetric_lengths: bool = False) -> None: ...
+    epsilon: float
+    sigma: float
+    lpm: float
+    max_iterations: int
+    tolerance: float
+    symmetric_lengths: bool  # not in the paper: the length step moves parent and child half way each
+    def validate(self) -> None: ...
+
+def som_label(model: SkeletonModel, points: npt.ArrayLike, params: SomParams = ...,
+              seed: int = 0, progress: Progress = None) -> Labeling: ...
+def som_initialise(model: SkeletonModel, cloud: npt.ArrayLike) -> np.ndarray: ...  # (markers, 3) float64
+def som_error(labeling: Labeling, points: npt.ArrayLike,
+              max_iterations: int = 50) -> tuple[np.ndarray, float]: ...  # per frame (F,) float64, mean
+def som_grid_search(model: SkeletonModel, points: npt.ArrayLike, epsilons: list[float], sigmas: list[float],
+                    lpms: list[float], max_iterations: int = 50, tolerance: float = 1e-4,
+                    symmetric_lengths: bool = False, seed: int = 0, progress: Progress = None) -> tuple[np.ndarray, tuple[float, float, float]]: ...
 
 # --- io ---------------------------------------------------------------------
+# Readers return {"points": (F, C, 3) float32 metres NaN=missing, "residuals": (F, C) float32
+# (negative = missing) or None, "labels": list[str], "descriptions": list[str], "rate": float,
+# "first_frame": int, "up_axis": "Y" | "Z", "units": str}; mocaplabel.io wraps it in a Capture.
+CaptureFields = dict
+def read_c3d(path: str) -> CaptureFields: ...
+def read_c3d_bytes(data: bytes, name: str = "<bytes>") -> CaptureFields: ...
+def read_trc(path: str) -> CaptureFields: ...
+def read_trc_bytes(data: bytes, name: str = "<bytes>") -> CaptureFields: ...
+def read_pc2(path: str, rate: float) -> CaptureFields: ...
+def read_exr(path: str, default_rate: float) -> CaptureFields: ...
+def write_c3d(path: str, points: npt.ArrayLike, labels: list[str], rate: float, first_frame: int = 1,
+              residuals: Optional[npt.ArrayLike] = None, up_axis: str = "Z", units: str = "mm",
+              descriptions: list[str] = ...) -> None: ...
+def write_trc(path: str, points: npt.ArrayLike, labels: list[str], rate: float, first_frame: int = 1,
+              residuals: Optional[npt.ArrayLike] = None, up_axis: str = "Z", units: str = "mm",
+              descriptions: list[str] = ...) -> None: ...
+def write_pc2(path: str, points: npt.ArrayLike, labels: list[str], rate: float, first_frame: int = 1,
+              residuals: Optional[npt.ArrayLike] = None, up_axis: str = "Z", units: str = "mm",
+              descriptions: list[str] = ...) -> None: ...
+def write_exr(path: str, points: npt.ArrayLike, labels: list[str], rate: float, first_frame: int = 1,
+              residuals: Optional[npt.ArrayLike] = None, up_axis: str = "Z", units: str = "mm",
+              descriptions: list[str] = ...) -> None: ...
 
 # --- robust -----------------------------------------------------------------
