@@ -7,7 +7,7 @@ import pytest
 
 from blender_subprocess import run_batch, unzip_addon
 from conftest import FIXTURES
-from fixture_scenes import procedural_take
+from fixture_scenes import make_fixtures
 
 RIG_SCENE = FIXTURES / "04_rig_with_markers.blend"
 
@@ -36,7 +36,7 @@ def test_label_scene_source_with_rig_and_export(user_scripts, tmp_path):
     from mocap_labeler.mocaplabel import io
 
     labeled = io.read_capture(str(trc))
-    assert sorted(labeled.labels) == sorted(procedural_take.MARKER_NAMES)
+    assert sorted(labeled.labels) == sorted(make_fixtures.marker_names())
     assert labeled.frames == 160 and labeled.rate == pytest.approx(100.0)
     assert labeled.present().mean() > 0.9
     assert sorted(p.name for p in tmp_path.iterdir()) == ["labeled.blend", "labeled.trc"]

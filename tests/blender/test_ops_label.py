@@ -5,7 +5,7 @@ import bpy
 import numpy as np
 import pytest
 
-from fixture_scenes import animation_snapshot, make_fixtures, open_fixture, procedural_take
+from fixture_scenes import animation_snapshot, make_fixtures, open_fixture
 from label_checks import labeled_share_right, location_keys, object_names
 
 
@@ -64,7 +64,7 @@ def test_labels_are_right_on_the_synthetic_take(labeled_rig_scene):
     settings = bpy.context.scene.mocaplabel
     truth = truth_in_marker_order(4)
     times = make_fixtures.sample_times(100.0)
-    right, wrong = labeled_share_right(settings.result_collection, truth, procedural_take.MARKER_NAMES, times)
+    right, wrong = labeled_share_right(settings.result_collection, truth, make_fixtures.marker_names(), times)
     # A broken hand-over (labels shuffled, columns crossed, frames shifted) gets a
     # few percent right. The labeler itself is judged in its own tests and benchmarks.
     assert right > 0.85, f"only {right:.1%} of the samples labeled right"
@@ -78,10 +78,10 @@ def test_one_empty_per_marker_keyed_only_where_labeled(labeled_rig_scene):
     from mocap_labeler.rig_template import marker_label
 
     labels = sorted(marker_label(ob) for ob in collection.objects)
-    assert labels == sorted(procedural_take.MARKER_NAMES)
+    assert labels == sorted(make_fixtures.marker_names())
     frames = make_fixtures.FRAMES
     results = {r.name: r for r in settings.results}
-    assert set(results) == set(procedural_take.MARKER_NAMES)
+    assert set(results) == set(make_fixtures.marker_names())
     for ob in collection.objects:
         key_t, _ = location_keys(ob)
         assert len(key_t) <= frames
@@ -112,13 +112,21 @@ def test_armature_follows_the_markers(labeled_rig_scene):
         head = np.array(arm.matrix_world @ arm.pose.bones["pelvis"].head)
     finally:
         scene.frame_set(start)  # the other checks compare the scene at its start frame
-    truth = procedural_take.truth(make_fixtures.FRAMES, make_fixtures.RATE)
-    names = procedural_take.MARKER_NAMES
-    pelvis = [names.index(n) for n in ("RASI", "LASI", "SACR")]
+    names = make_fixtures.marker_names()
+    pelvis = [i for i, n in enumerate(names) if make_fixtures.marker_segment(n) == "pelvis"]
     rest_head = np.array(rig.data.bones["pelvis"].head_local)
-    rest_markers = procedural_take.rest_positions()[pelvis]
-    moved = truth[79, pelvis].mean(axis=0) - rest_markers.mean(axis=0)
-    assert np.linalg.norm(head - (rest_head + moved)) < 0.05
+    # Where the pelvis markers' rigid motion from rest (Kabsch) takes the bone's head.
+    rotation, shift = rigid_motion(make_fixtures.rest()[pelvis], make_fixtures.truth()[79, pelvis])
+    assert np.linalg.norm(head - (rotation @ rest_head + shift)) < 0.02
+
+
+def rigid_motion(a, b):
+    """(R, t) with b ~ R a + t in the least-squares sense."""
+    ca, cb = a.mean(axis=0), b.mean(axis=0)
+    u, _s, vt = np.linalg.svd((a - ca).T @ (b - cb))
+    d = np.sign(np.linalg.det(vt.T @ u.T))
+    rotation = vt.T @ np.diag([1.0, 1.0, d]) @ u.T
+    return rotation, cb - rotation @ ca
 
 
 def test_sources_and_rig_are_untouched(labeled_rig_scene):
@@ -127,7 +135,7 @@ def test_sources_and_rig_are_untouched(labeled_rig_scene):
     for name, snap in before.items():
         assert after[name] == snap, f"{name} changed"
     added = set(object_names()) - set(labeled_rig_scene["names_before"])
-    assert len(added) == len(procedural_take.MARKER_NAMES) + 1
+    assert len(added) == len(make_fixtures.marker_names()) + 1
 
 
 def test_label_is_one_undo_step():
@@ -216,4 +224,4 @@ def test_panel_parameters_reach_the_native_method():
     assert object_names() == before
     settings.som.epsilon = type(settings.som).bl_rna.properties["epsilon"].default
     assert bpy.ops.mocaplabel.label() == {"FINISHED"}
-    assert len(settings.results) == len(procedural_take.MARKER_NAMES)
+    assert len(settings.results) == len(make_fixtures.marker_names())

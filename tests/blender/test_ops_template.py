@@ -6,7 +6,7 @@ import json
 import bpy
 import pytest
 
-from fixture_scenes import open_fixture, procedural_take
+from fixture_scenes import make_fixtures, open_fixture
 from label_checks import object_names
 
 
@@ -14,7 +14,7 @@ from label_checks import object_names
 def rigless(tmp_path):
     scene = open_fixture("05_rigless")
     markerset = tmp_path / "set.json"
-    markerset.write_text(json.dumps(procedural_take.markerset_dict()))
+    markerset.write_text(json.dumps(make_fixtures.markerset_dict()))
     settings = scene.mocaplabel
     settings.source_kind = "COLLECTION"
     settings.source_collection = bpy.data.collections["Static"]
@@ -28,17 +28,17 @@ def test_rig_from_markers_then_marker_template_then_label(rigless):
     assert bpy.ops.mocaplabel.create_rig_from_markers() == {"FINISHED"}
     rig = settings.rig
     assert rig is not None and rig.type == "ARMATURE"
-    assert sorted(b.name for b in rig.data.bones) == sorted(procedural_take.SEGMENTS)
+    assert sorted(b.name for b in rig.data.bones) == sorted(make_fixtures.segment_names())
 
     assert bpy.ops.mocaplabel.create_marker_template() == {"FINISHED"}
     from mocap_labeler import rig_template
 
     assert sorted(rig_template.marker_label(ob) for ob in rig_template.marker_empties(rig)) == \
-        sorted(procedural_take.MARKER_NAMES)
+        sorted(make_fixtures.marker_names())
 
     settings.source_collection = bpy.data.collections["Unlabeled"]
     assert bpy.ops.mocaplabel.label() == {"FINISHED"}
-    assert len(settings.results) == len(procedural_take.MARKER_NAMES)
+    assert len(settings.results) == len(make_fixtures.marker_names())
     assert min(r.labeled_share for r in settings.results) > 50.0
 
 
@@ -50,7 +50,7 @@ def test_template_tools_need_their_inputs(rigless):
 
 
 def test_rig_from_markers_names_markers_the_source_lacks(rigless, tmp_path):
-    data = procedural_take.markerset_dict()
+    data = make_fixtures.markerset_dict()
     data["markers"]["EXTRA"] = "pelvis"
     path = tmp_path / "bigger.json"
     path.write_text(json.dumps(data))
