@@ -125,6 +125,9 @@ def template_model(rig=None, template: str = "", markerset: str = ""):
             raise ValueError("a static template capture needs a marker-set file to say which marker "
                              "sits on which segment")
         return model_from_capture(load_markerset(markerset), read_capture_file(template))
+    if markerset:
+        # A marker-set file alone is a template when it carries rest positions.
+        return model_from_markerset_file(markerset)
     raise ValueError("choose a template: a rig with marker empties parented to its bones, or a "
                      "static capture and a marker-set file")
 

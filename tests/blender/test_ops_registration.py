@@ -68,7 +68,7 @@ def test_rig_picker_offers_only_armatures(empty_scene):
     assert properties._is_armature(empty_scene.mocaplabel, arm_obj)
 
 
-def test_label_without_template_says_what_is_missing(empty_scene):
+def test_label_without_template_says_what_is_missing(empty_scene, tmp_path):
     col = bpy.data.collections.new("Take")
     empty_scene.collection.children.link(col)
     settings = empty_scene.mocaplabel
@@ -77,6 +77,10 @@ def test_label_without_template_says_what_is_missing(empty_scene):
         bpy.ops.mocaplabel.label()
     settings.template_kind = "FILE"
     with pytest.raises(RuntimeError, match="(?i)choose a template: a rig"):
+        bpy.ops.mocaplabel.label()
+    settings.markerset_path = str(tmp_path / "set.json")
+    (tmp_path / "set.json").write_text('{"segments": {"pelvis": null}, "markers": {"A": "pelvis"}}')
+    with pytest.raises(RuntimeError, match="no 'rest_positions'"):
         bpy.ops.mocaplabel.label()
     assert len(bpy.data.objects) == 0
 
