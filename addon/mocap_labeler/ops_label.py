@@ -11,10 +11,18 @@ import threading
 
 import bpy
 
-from . import compat, pipeline
+from . import pipeline
 from .modes import object_mode
 from .errors import USER_ERRORS, user_message
 from .mocaplabel import Cancelled
+
+
+def status_text(context, text: str | None) -> None:
+    """The status-bar text while a run goes on (None clears it); nothing where
+    the context has no workspace."""
+    workspace = getattr(context, "workspace", None)
+    if workspace is not None:
+        workspace.status_text_set(text)
 
 
 def store_result(settings, result: pipeline.LabelResult) -> None:
@@ -128,7 +136,7 @@ class MOCAPLABEL_OT_label(bpy.types.Operator):
         wm = context.window_manager
         self._timer = wm.event_timer_add(0.1, window=context.window)
         wm.progress_begin(0, 1000)
-        compat.status_text_set(context, "Labeling markers... (Esc to cancel)")
+        status_text(context, "Labeling markers... (Esc to cancel)")
         wm.modal_handler_add(self)
         return {"RUNNING_MODAL"}
 
@@ -141,7 +149,7 @@ class MOCAPLABEL_OT_label(bpy.types.Operator):
             return {"PASS_THROUGH"}
         context.window_manager.progress_update(int(worker.fraction * 1000))
         if worker.thread.is_alive():
-            compat.status_text_set(context, f"Labeling markers: {worker.fraction * 100:.0f} % (Esc to cancel)")
+            status_text(context, f"Labeling markers: {worker.fraction * 100:.0f} % (Esc to cancel)")
             return {"RUNNING_MODAL"}
         self._stop(context)
         if worker.error is not None:
@@ -172,7 +180,7 @@ class MOCAPLABEL_OT_label(bpy.types.Operator):
             wm.event_timer_remove(self._timer)
             self._timer = None
         wm.progress_end()
-        compat.status_text_set(context, None)
+        status_text(context, None)
 
     def _finish(self, context, job: pipeline.LabelJob):
         settings = context.scene.mocaplabel
