@@ -10,7 +10,7 @@ APT_PACKAGES := cmake g++ make libeigen3-dev pybind11-dev libopenexr-dev libgtes
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 export PYTHONPATH := $(CURDIR)/$(BUILD)/python
 
-.PHONY: all deps build addon test test-cpp test-python test-blender demo bench fuzz clean
+.PHONY: all deps build test test-cpp test-python test-blender demo bench fuzz clean
 
 all: build
 
@@ -28,6 +28,7 @@ build: deps
 	cmake --build $(BUILD) -j $(JOBS)
 
 # The installable add-on zip in dist/ (see build_addon.py).
+.PHONY: addon
 addon: build
 	$(PYTHON) build_addon.py --no-build --build-dir $(BUILD)
 
