@@ -7,11 +7,14 @@
 #include <vector>
 
 #include "mocaplabel/robust/rigid_fit.hpp"
+#include "robust/label_samples.hpp"
 
 namespace mocaplabel::robust {
 namespace {
 
-constexpr Index kMaxSamples = 600;
+using label_samples::exchange_everywhere;
+using label_samples::Samples;
+
 // A frame votes for an exchange when it cuts the residual to a small part
 // (a template of another subject fits either way about as badly); the
 // exchange needs the votes of most sampled frames where the set is complete.
@@ -41,37 +44,6 @@ double signed_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const E
                      const Eigen::Vector3d& d) {
   return (b - a).cross(c - a).dot(d - a);
 }
-
-void exchange_everywhere(Index cells, std::int32_t* labels, int a, int b) {
-  for (Index c = 0; c < cells; ++c) {
-    if (labels[c] == a) labels[c] = b;
-    else if (labels[c] == b) labels[c] = a;
-  }
-}
-
-
-// Marker -> slot of every sampled frame (at most kMaxSamples spread over the
-// take), built once per check instead of once per pair.
-struct Samples {
-  std::vector<Index> frames;
-  std::vector<std::vector<Index>> slots;
-
-  Samples(const PointFrames& take, const std::int32_t* labels, int n_markers) {
-    const Index stride = std::max<Index>(1, take.frames / kMaxSamples);
-    for (Index f = 0; f < take.frames; f += stride) {
-      std::vector<Index> slot_of(static_cast<size_t>(n_markers), -1);
-      for (Index s = 0; s < take.points; ++s) {
-        const std::int32_t m = labels[f * take.points + s];
-        if (m >= 0) slot_of[static_cast<size_t>(m)] = s;
-      }
-      frames.push_back(f);
-      slots.push_back(std::move(slot_of));
-    }
-  }
-  void exchange(int a, int b) {
-    for (auto& row : slots) std::swap(row[static_cast<size_t>(a)], row[static_cast<size_t>(b)]);
-  }
-};
 
 }  // namespace
 
@@ -250,11 +222,22 @@ int exchange_by_neighbours(const BodyModel& body, const PointFrames& take, std::
           const Index f = samples.frames[k];
           const auto& slot_of = samples.slots[k];
           const Index sa = slot_of[static_cast<size_t>(a)], sb = slot_of[static_cast<size_t>(b)];
-          if (sa < 0 || sb < 0) continue;
-          const Eigen::Vector3d xa = take.at(f, sa), xb = take.at(f, sb);
+          if (sa < 0 && sb < 0) continue;
           int used = 0, unused = 0;
-          const double now = error_at(slot_of, a, xa, b, f, &used) + error_at(slot_of, b, xb, a, f, &used);
-          const double swapped = error_at(slot_of, a, xb, b, f, &unused) + error_at(slot_of, b, xa, a, f, &unused);
+          double now = 0.0, swapped = 0.0;
+          if (sa >= 0 && sb >= 0) {
+            const Eigen::Vector3d xa = take.at(f, sa), xb = take.at(f, sb);
+            now = error_at(slot_of, a, xa, b, f, &used) + error_at(slot_of, b, xb, a, f, &used);
+            swapped = error_at(slot_of, a, xb, b, f, &unused) + error_at(slot_of, b, xa, a, f, &unused);
+          } else {
+            // One of the two unlabeled (hidden, or never seen in the take): is
+            // the labeled point the other marker? (an elbow labeled as the
+            // biceps marker the subject does not wear)
+            const int m = sa >= 0 ? a : b, o = sa >= 0 ? b : a;
+            const Eigen::Vector3d x = take.at(f, sa >= 0 ? sa : sb);
+            now = error_at(slot_of, m, x, o, f, &used);
+            swapped = error_at(slot_of, o, x, m, f, &unused);
+          }
           if (used == 0) continue;
           ++both;
           // Clearly broken now (a quarter of the tolerance squared per distance
