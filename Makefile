@@ -10,7 +10,7 @@ APT_PACKAGES := cmake g++ make libeigen3-dev pybind11-dev libopenexr-dev libgtes
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 export PYTHONPATH := $(CURDIR)/$(BUILD)/python
 
-.PHONY: all deps build test test-cpp test-python test-blender demo bench clean
+.PHONY: all deps build test test-cpp test-python test-blender demo bench bench-blender fixtures clean
 
 all: build
 
@@ -43,6 +43,13 @@ demo: build
 
 bench: build
 	$(PYTHON) bench/speed.py
+
+# Regenerates blend_fixtures/*.blend from blend_fixtures/make_fixtures.py (commit the result).
+fixtures: build
+	$(PYTHON) tests/blender/run_blender_script.py $(BUILD) blend_fixtures/make_fixtures.py
+
+bench-blender: build
+	$(PYTHON) tests/blender/run_blender_script.py $(BUILD) bench/blender_io.py
 
 clean:
 	rm -rf $(BUILD) dist
