@@ -1,0 +1,142 @@
+"""Writers: labeled empties keyed only where seen with confidence per key; a
+new armature that follows the labeled markers; sources untouched."""
+
+import math
+
+import bpy
+import numpy as np
+import pytest
+
+from fixture_scenes import animation_snapshot, make_fixtures, open_fixture, procedural_take
+from mocap_labeler import compat, scene_write
+from mocap_labeler.fcurve_keys import read_keys
+from mocap_labeler.mocaplabel import Capture, markerset_from_dict, model_from_capture
+from mocap_labeler.rig_template import model_from_rig
+from mocap_labeler.scene_sources import capture_from_source, find_source
+
+
+def labeled_take(seed):
+    """The fixture's unlabeled take put back in marker order, as a labeler would."""
+    points, _, order = make_fixtures.expected_unlabeled(seed)
+    labeled = np.full_like(points, np.nan)
+    labeled[:, order] = points
+    return Capture(points=labeled, labels=list(procedural_take.MARKER_NAMES), rate=make_fixtures.RATE)
+
+
+def _set_time(scene, t):
+    whole = math.floor(t)
+    scene.frame_set(int(whole), subframe=t - whole)
+
+
+def test_labeled_empties_keyed_only_where_seen_with_confidence():
+    scene = open_fixture("05_rigless")
+    before = animation_snapshot()
+    cap = labeled_take(5)
+    conf = np.random.default_rng(0).uniform(0.2, 1.0, size=(cap.frames, cap.columns)).astype(np.float32)
+    times = make_fixtures.sample_times(100.0)
+    col = scene_write.write_labeled_empties(scene, cap, conf, times, "Labeled")
+    objs = {ob["mocap_label"]: ob for ob in col.objects}
+    assert sorted(objs) == sorted(cap.labels)
+    seen = cap.present()
+    for c, label in enumerate(cap.labels):
+        fcurves = {(fc.data_path, fc.array_index): fc for fc in compat.animation_fcurves(objs[label])}
+        for axis in range(3):
+            t, v = read_keys(fcurves[("location", axis)])
+            assert len(t) == seen[:, c].sum()
+            np.testing.assert_allclose(t, times[seen[:, c]], atol=1e-4)
+            np.testing.assert_allclose(v, cap.points[seen[:, c], c, axis], atol=1e-6)
+        t, v = read_keys(fcurves[('["confidence"]', 0)])
+        np.testing.assert_allclose(t, times[seen[:, c]], atol=1e-4)
+        np.testing.assert_allclose(v, conf[seen[:, c], c], atol=1e-6)
+    after = animation_snapshot()
+    assert {k: after[k] for k in before} == before
+    # Blender shows what was written at a seen sample
+    row = 50
+    _set_time(scene, times[row])
+    c = int(np.flatnonzero(seen[row])[0])
+    np.testing.assert_allclose(objs[cap.labels[c]].matrix_world.translation, cap.points[row, c], atol=1e-6)
+    assert objs[cap.labels[c]]["confidence"] == pytest.approx(conf[row, c], abs=1e-6)
+
+
+def test_labeled_empties_read_back_as_the_same_capture():
+    scene = open_fixture("01_empties")
+    cap = labeled_take(1)
+    times = make_fixtures.sample_times(100.0)
+    col = scene_write.write_labeled_empties(scene, cap, None, times, "Labeled")
+    back, info = capture_from_source(col, scene)
+    assert [ob["mocap_label"] for ob in info.objects] == cap.labels
+    np.testing.assert_array_equal(np.isfinite(back.points), np.isfinite(cap.points))
+    np.testing.assert_allclose(np.nan_to_num(back.points), np.nan_to_num(cap.points), atol=1e-6)
+
+
+def test_y_up_capture_is_written_z_up(empty_scene):
+    cap = Capture(points=np.array([[[1.0, 2.0, 3.0]]], dtype=np.float32), labels=["A"], rate=50.0, up_axis="Y")
+    col = scene_write.write_labeled_empties(empty_scene, cap, np.ones((1, 1)), [1.0], "Y")
+    np.testing.assert_allclose(col.objects[0].location, (1.0, -3.0, 2.0))
+
+
+def test_bad_confidence_shape_is_refused(empty_scene):
+    cap = labeled_take(1)
+    with pytest.raises(ValueError, match="confidence must have shape"):
+        scene_write.write_labeled_empties(empty_scene, cap, np.ones((3, 3)), None, "X")
+
+
+def marker_errors(scene, rig, model, truth, seen, times, rows):
+    """Distances between where the posed rig carries each rest marker and the
+    truth: (at samples the labeler saw, at samples it did not)."""
+    inv_w = np.linalg.inv(np.array(rig.matrix_world))
+    rest_arm = model.rest @ inv_w[:3, :3].T + inv_w[:3, 3]
+    segs = model.marker_set.segment_names
+    order = [procedural_take.MARKER_NAMES.index(n) for n in model.marker_set.marker_names]
+    truth, seen = truth[:, order], seen[:, order]
+    errors, was_seen = [], []
+    for row in rows:
+        _set_time(scene, times[row])
+        for m, s in enumerate(model.marker_set.marker_segments):
+            bone, pb = rig.data.bones[segs[s]], rig.pose.bones[segs[s]]
+            carry = np.array(rig.matrix_world) @ np.array(pb.matrix) @ np.linalg.inv(np.array(bone.matrix_local))
+            p = carry[:3, :3] @ rest_arm[m] + carry[:3, 3]
+            errors.append(np.linalg.norm(p - truth[row, m]))
+            was_seen.append(seen[row, m])
+    errors, was_seen = np.array(errors), np.array(was_seen)
+    return errors[was_seen], errors[~was_seen]
+
+
+def test_armature_copy_of_rig_follows_markers_and_rig_is_untouched():
+    scene = open_fixture("04_rig_with_markers")
+    rig = scene.objects["Rig"]
+    before = animation_snapshot()
+    model = model_from_rig(rig)
+    cap = labeled_take(4)
+    times = make_fixtures.sample_times(100.0)
+    out = scene_write.write_armature_animation(scene, rig, model, cap, times, "Fitted")
+    assert out != rig and out.data != rig.data and rig.animation_data is None
+    after = animation_snapshot()
+    assert {k: after[k] for k in before} == before
+    fcurves = compat.animation_fcurves(out)
+    assert len(fcurves) == 7 * len(procedural_take.SEGMENTS)
+    assert all(len(fc.keyframe_points) == len(times) for fc in fcurves)
+    truth = procedural_take.truth(make_fixtures.FRAMES, make_fixtures.RATE)
+    rows = np.arange(0, len(times), 7)
+    err, unseen = marker_errors(scene, out, model, truth, cap.present(), times, rows)
+    # exact where the segment's markers fix it; a gap elsewhere moves a joint a little
+    assert np.median(err) < 1e-5 and err.max() < 5e-4, f"median {np.median(err)}, max {err.max():.5f} m"
+    # where a marker was not seen, the rig carries it from the rest of the fit
+    assert np.median(unseen) < 0.01 and unseen.max() < 0.08, (np.median(unseen), unseen.max())
+
+
+def test_armature_from_model_without_rig_follows_markers():
+    scene = open_fixture("05_rigless")
+    static, _ = capture_from_source(find_source(scene, "Static"), scene)
+    model = model_from_capture(markerset_from_dict(procedural_take.markerset_dict()), static)
+    cap = labeled_take(5)
+    times = make_fixtures.sample_times(100.0)
+    out = scene_write.write_armature_animation(scene, None, model, cap, times, "Fitted")
+    assert sorted(b.name for b in out.data.bones) == sorted(procedural_take.SEGMENTS)
+    truth = procedural_take.truth(make_fixtures.FRAMES, make_fixtures.RATE)
+    rows = np.arange(0, len(times), 7)
+    err, unseen = marker_errors(scene, out, model, truth, cap.present(), times, rows)
+    # the static template jitters by 0.5 mm and joints are estimated: a few mm
+    assert np.median(err) < 0.001 and err.max() < 0.03, f"median {np.median(err):.4f}, max {err.max():.4f} m"
+    # unseen markers ride on estimated joints: centimetres, not decimetres
+    assert np.median(unseen) < 0.02 and unseen.max() < 0.15, (np.median(unseen), unseen.max())
