@@ -38,10 +38,7 @@ def write_keys(fcurve, times: np.ndarray, values: np.ndarray, interpolation: str
     points.add(n)
     flat = co.ravel()
     points.foreach_set("co", flat)
-    # Handles on the key itself: LINEAR and CONSTANT ignore them, and Bezier
-    # recomputation in update() starts from sane values.
-    points.foreach_set("handle_left", flat)
-    points.foreach_set("handle_right", flat)
+    # update() recomputes the (auto) handles, so they are not set here
     points.foreach_set("interpolation", np.full(n, INTERPOLATION[interpolation], dtype=np.int32))
     fcurve.update()
 
