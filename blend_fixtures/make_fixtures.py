@@ -3,21 +3,24 @@
 Run inside Blender with the add-on staged (`make fixtures` does both):
     blender -b --factory-startup --python blend_fixtures/make_fixtures.py [-- OUT_DIR]
 
-Every fixture is built from the procedural take in procedural_take.py, so the
-tests know exactly what each scene holds (`expected_*` below) and
+Every fixture is built from the project's synthetic take (mocaplabel.synthetic,
+"full" marker set) with gaps from mocaplabel.scenarios, so the tests know
+exactly what each scene holds (`expected_*` and the take helpers below) and
 tests/blender/test_fixtures_current.py checks the committed files still match
 what this script builds. Never edit the .blend files by hand.
 
 01_empties          collection "Unlabeled" of keyed empties with gaps, 100 Hz on 100 fps
 02_c3d_armature     io_anim_c3d-style armature "C3D_Points", 100 Hz on 24 fps (fractional keys)
 03_pc2_mesh_cache   mesh "PointCache" + Mesh Cache modifier -> //03_pc2_mesh_cache.pc2, 100 Hz on 25 fps
-04_rig_with_markers armature "Rig" (one bone per segment), marker empties parented to its bones
+04_rig_with_markers armature "Rig" (one bone per segment, joints between the marker clusters as
+                    rig_template.joint_layout places them), marker empties parented to its bones
                     (collection "Rig Markers"), and an unlabeled take "Unlabeled"
 05_rigless          labeled static take "Static" + unlabeled take "Unlabeled", no rig
 """
 
 from __future__ import annotations
 
+import functools
 import pathlib
 import sys
 
@@ -25,17 +28,18 @@ import bpy
 import numpy as np
 from mathutils import Matrix
 
+from mocap_labeler import compat
+from mocap_labeler.fcurve_keys import write_keys
+from mocap_labeler.mocaplabel import markerset_from_dict, scenarios, synthetic
+from mocap_labeler.point_cache import write_pc2
+from mocap_labeler.rig_template import joint_layout
+
 HERE = pathlib.Path(__file__).resolve().parent
-if str(HERE) not in sys.path:
-    sys.path.insert(0, str(HERE))
-
-import procedural_take as take  # noqa: E402
-from mocap_labeler import compat  # noqa: E402
-from mocap_labeler.fcurve_keys import write_keys  # noqa: E402
-from mocap_labeler.point_cache import write_pc2  # noqa: E402
-
 FRAMES = 160
 RATE = 100.0
+MARKER_SET = "full"
+TAKE_SEED = 11
+GAP_SHARE = 0.04  # of the samples of each unlabeled take
 PC2_NAME = "03_pc2_mesh_cache.pc2"
 # The C3D armature object sits off the origin and turned, as an importer's
 # axis conversion would leave it: readers must apply the world matrix.
@@ -46,14 +50,67 @@ C3D_OBJECT_ROTATION_Z = 0.3
 # --- what each fixture holds (the tests compare readers against these) -----------------------
 
 
+@functools.lru_cache(maxsize=1)
+def take():
+    """The synthetic take every fixture is made from (T-pose, then walking)."""
+    return synthetic.make_take(MARKER_SET, frames=FRAMES, rate=RATE, tpose_frames=20, seed=TAKE_SEED)
+
+
+def truth() -> np.ndarray:
+    """(F, markers, 3) float32 labeled positions, never missing."""
+    return take().truth
+
+
+def marker_names() -> list[str]:
+    return list(take().markerset.marker_names)
+
+
+def segment_names() -> list[str]:
+    return list(take().markerset.segment_names)
+
+
+def segment_parent(segment: str):
+    ms = take().markerset
+    parent = ms.segment_parents[ms.segment_names.index(segment)]
+    return ms.segment_names[parent] if parent >= 0 else None
+
+
+def marker_segment(marker: str) -> str:
+    ms = take().markerset
+    return ms.segment_names[ms.marker_segments[ms.marker_names.index(marker)]]
+
+
+def rest() -> np.ndarray:
+    """(markers, 3) T-pose rest positions, metres."""
+    return np.asarray(take().model.rest, dtype=np.float64)
+
+
+def markerset_dict() -> dict:
+    data = synthetic.marker_set_dict(MARKER_SET)
+    data["rest_positions"] = {m: rest()[i].tolist() for i, m in enumerate(marker_names())}
+    return data
+
+
 def unlabeled_names(count: int) -> list[str]:
     return [f"U{j:02d}" for j in range(count)]
 
 
 def expected_unlabeled(seed: int):
-    """(points (F,C,3) NaN = missing, column names, marker index of each column)."""
-    points, order = take.unlabeled(take.truth(FRAMES, RATE), seed)
-    return points, unlabeled_names(points.shape[1]), order
+    """(points (F,C,3) NaN = missing, column names, marker index of each column):
+    the take with gaps cut and its columns shuffled, as an unlabeled capture."""
+    rng = np.random.default_rng(seed)
+    gapped = scenarios.random_gaps(truth(), share=GAP_SHARE, min_len=3, max_len=15, rng=rng)
+    order = rng.permutation(gapped.shape[1])
+    return gapped[:, order], unlabeled_names(gapped.shape[1]), order
+
+
+STATIC_FRAMES = 30
+
+
+def static_take() -> np.ndarray:
+    """(STATIC_FRAMES, markers, 3): the T-pose held still, sub-millimetre jitter."""
+    jitter = np.random.default_rng(5).uniform(-0.0005, 0.0005, size=(STATIC_FRAMES,) + rest().shape)
+    return (rest()[None] + jitter).astype(np.float32)
 
 
 def sample_times(fps: float, start: float = 1.0) -> np.ndarray:
@@ -178,7 +235,11 @@ def build_pc2_mesh_cache(scene, folder):
 
 
 def rig_bones() -> list[tuple]:
-    return [(s, head, tail, parent) for s, (parent, head, tail) in take.SEGMENTS.items()]
+    """(name, head, tail, parent) per segment, joints placed from the T-pose markers."""
+    markerset = markerset_from_dict(markerset_dict())
+    layout = joint_layout(markerset, rest())
+    return [(seg, tuple(head), tuple(tail), segment_parent(seg))
+            for seg, (head, tail) in zip(markerset.segment_names, layout)]
 
 
 def bone_marker_matrix(rig_ob, bone_name: str, world_position) -> Matrix:
@@ -196,7 +257,8 @@ def build_rig_with_markers(scene, folder):
     _set_timing(scene, 100, times[-1])
     rig = _armature(scene, "Rig", rig_bones())
     markers = _new_collection(scene, "Rig Markers")
-    for marker, (segment, rest) in take.MARKERS.items():
+    for marker, position in zip(marker_names(), rest()):
+        segment = marker_segment(marker)
         ob = bpy.data.objects.new(marker, None)
         ob.empty_display_size = 0.015
         markers.objects.link(ob)
@@ -204,11 +266,8 @@ def build_rig_with_markers(scene, folder):
         ob.parent_type = "BONE"
         ob.parent_bone = segment
         ob.matrix_parent_inverse = Matrix.Identity(4)
-        ob.matrix_basis = bone_marker_matrix(rig, segment, rest)
+        ob.matrix_basis = bone_marker_matrix(rig, segment, position.tolist())
     keyed_empties(_new_collection(scene, "Unlabeled"), names, points, times)
-
-
-STATIC_FRAMES = 30
 
 
 @fixture("05_rigless")
@@ -216,9 +275,8 @@ def build_rigless(scene, folder):
     points, names, _ = expected_unlabeled(seed=5)
     times = sample_times(100.0)
     _set_timing(scene, 100, times[-1])
-    static = take.static_take(STATIC_FRAMES)
     static_times = 1.0 + np.arange(STATIC_FRAMES, dtype=np.float64)
-    keyed_empties(_new_collection(scene, "Static"), take.MARKER_NAMES, static, static_times)
+    keyed_empties(_new_collection(scene, "Static"), marker_names(), static_take(), static_times)
     keyed_empties(_new_collection(scene, "Unlabeled"), names, points, times)
 
 
@@ -239,6 +297,7 @@ def build(name: str, folder) -> pathlib.Path:
 
 def main(argv: list[str]) -> int:
     out = pathlib.Path(argv[0]) if argv else HERE
+    bpy.context.preferences.filepaths.save_version = 0  # no .blend1 backups beside the fixtures
     for name in FIXTURES:
         path = build(name, out)
         print(f"wrote {path} ({path.stat().st_size // 1024} KiB)")

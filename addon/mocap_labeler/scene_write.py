@@ -22,9 +22,10 @@ from .mocaplabel import Capture
 from .rig_template import PROP_LABEL, rig_from_rest
 
 PROP_CONFIDENCE = "confidence"
-# Weight of a bone's joint (carried by the parent's fit) against one marker.
-# Small, so the bone follows its own markers closely; it still fixes the spin
-# about the line through a two-marker segment.
+# Weight of a bone's joint (carried by the parent's fit) against one marker,
+# used only on frames where fewer than three of the segment's markers are
+# seen. Small, so the bone still follows its own markers closely; it fixes the
+# spin about the line through two markers.
 JOINT_WEIGHT = 0.01
 
 
@@ -233,7 +234,8 @@ def fit_bone_poses(rig, model, positions: np.ndarray) -> dict:
         weights = np.concatenate([seen[:, idx].astype(np.float64), np.zeros((frames, 1))], axis=1)
         if parent is not None:  # the joint rides with the parent segment
             obs[:, -1] = np.einsum("fij,j->fi", parent[:, :3, :3], head) + parent[:, :3, 3]
-            weights[:, -1] = JOINT_WEIGHT
+            # only where the segment's own markers cannot fix its pose
+            weights[:, -1] = np.where(seen[:, idx].sum(axis=1) < 3, JOINT_WEIGHT, 0.0)
         fit, ok = rigid_fit(ref, obs, weights)
         if not ok.any():
             poses[bone.name] = follow

@@ -14,7 +14,6 @@ if str(FIXTURES) not in sys.path:
     sys.path.insert(0, str(FIXTURES))
 
 import make_fixtures  # noqa: E402,F401  (re-exported for the tests)
-import procedural_take  # noqa: E402,F401
 
 
 def open_fixture(name: str):

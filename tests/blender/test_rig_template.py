@@ -6,7 +6,7 @@ import bpy
 import numpy as np
 import pytest
 
-from fixture_scenes import animation_snapshot, open_fixture, procedural_take
+from fixture_scenes import animation_snapshot, make_fixtures, open_fixture
 from mocap_labeler import rig_template
 from mocap_labeler.mocaplabel import markerset_from_dict
 from mocap_labeler.scene_sources import capture_from_source, find_source
@@ -17,13 +17,13 @@ def test_model_from_rig_recovers_rest_positions_and_hierarchy():
     rig = scene.objects["Rig"]
     model = rig_template.model_from_rig(rig)
     ms = model.marker_set
-    assert sorted(ms.marker_names) == sorted(procedural_take.MARKER_NAMES)
-    assert sorted(ms.segment_names) == sorted(procedural_take.SEGMENTS)
+    assert sorted(ms.marker_names) == sorted(make_fixtures.marker_names())
+    assert sorted(ms.segment_names) == sorted(make_fixtures.segment_names())
     for seg, parent in zip(ms.segment_names, ms.segment_parents):
-        expected = procedural_take.SEGMENTS[seg][0]
+        expected = make_fixtures.segment_parent(seg)
         assert (ms.segment_names[parent] if parent >= 0 else None) == expected
     for m, name in enumerate(ms.marker_names):
-        seg, rest = procedural_take.MARKERS[name]
+        seg, rest = make_fixtures.marker_segment(name), make_fixtures.rest()[make_fixtures.marker_names().index(name)]
         assert ms.segment_names[ms.marker_segments[m]] == seg
         np.testing.assert_allclose(model.rest[m], rest, atol=1e-5)
         # Blender's own evaluation puts the empty there too
@@ -52,7 +52,7 @@ def test_rig_without_markers_is_refused():
 
 
 def _rig_from_static(scene):
-    markerset = markerset_from_dict(procedural_take.markerset_dict())
+    markerset = markerset_from_dict(make_fixtures.markerset_dict())
     static = find_source(scene, "Static")
     return rig_template.create_rig_from_markers(scene, static, markerset, frame=1), markerset
 
@@ -65,7 +65,7 @@ def test_rig_from_markers_has_one_bone_per_segment_with_joints_between_clusters(
     assert {k: after[k] for k in before} == before
     bones = rig.data.bones
     assert sorted(b.name for b in bones) == sorted(markerset.segment_names)
-    rest = procedural_take.rest_positions()
+    rest = make_fixtures.rest()
     segs = markerset.segment_names
     centre = {s: rest[[i for i, m in enumerate(markerset.marker_segments) if segs[m] == s]].mean(axis=0)
               for s in segs}
@@ -87,12 +87,12 @@ def test_marker_template_round_trips_through_model_from_rig():
     rig, markerset = _rig_from_static(scene)
     static, info = capture_from_source(find_source(scene, "Static"), scene)
     empties = rig_template.create_marker_template(scene, find_source(scene, "Static"), rig, frame=1)
-    assert len(empties) == len(procedural_take.MARKER_NAMES)
+    assert len(empties) == len(make_fixtures.marker_names())
     assert all(ob.parent == rig and ob.parent_type == "BONE" for ob in empties)
     model = rig_template.model_from_rig(rig)
     row = int(np.argmin(np.abs(info.times - 1)))
     for m, name in enumerate(model.marker_set.marker_names):
         np.testing.assert_allclose(model.rest[m], static.points[row, static.column(name)], atol=1e-5)
     # the nearest bone is the marker's own segment for most markers of this figure
-    own = sum(ob.parent_bone == procedural_take.MARKERS[rig_template.marker_label(ob)][0] for ob in empties)
+    own = sum(ob.parent_bone == make_fixtures.marker_segment(rig_template.marker_label(ob)) for ob in empties)
     assert own >= 0.6 * len(empties)
