@@ -12,8 +12,14 @@ from __future__ import annotations
 
 import bpy
 
+
+def _has_property(rna_type, name: str) -> bool:
+    # RNA properties are not Python attributes of the class: ask bl_rna.
+    return name in rna_type.bl_rna.properties
+
+
 # Slotted actions exist when the Action type has slots and layers (4.4+).
-HAS_SLOTTED_ACTIONS = hasattr(bpy.types.Action, "slots") and hasattr(bpy.types.Action, "layers")
+HAS_SLOTTED_ACTIONS = _has_property(bpy.types.Action, "slots") and _has_property(bpy.types.Action, "layers")
 
 
 def _channelbag(action, slot, ensure: bool):

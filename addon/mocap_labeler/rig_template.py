@@ -52,6 +52,7 @@ def model_from_rig(rig) -> SkeletonModel:
     """
     if rig is None or rig.type != "ARMATURE":
         raise ValueError("the template rig must be an armature")
+    bpy.context.view_layer.update()  # the rig's world matrix, if it was just moved
     empties = marker_empties(rig)
     if not empties:
         raise ValueError("the rig has no marker empties parented to bones")
@@ -109,6 +110,7 @@ def create_marker_template(scene, source, rig, frame) -> list:
     if rig is None or rig.type != "ARMATURE" or len(rig.data.bones) == 0:
         raise ValueError("the template rig must be an armature with bones")
     positions, labels = _sample(source, scene, frame)
+    bpy.context.view_layer.update()  # the pose as it is now
     bones = list(rig.data.bones)
     mw = rig.matrix_world
     segments = [(np.array(mw @ rig.pose.bones[b.name].head), np.array(mw @ rig.pose.bones[b.name].tail))

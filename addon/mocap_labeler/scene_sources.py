@@ -85,6 +85,9 @@ def capture_from_source(source, scene) -> tuple[Capture, SourceInfo]:
     says in the user's words what is wrong with a source.
     """
     fps = scene.render.fps / scene.render.fps_base
+    if scene == bpy.context.scene:
+        # world matrices of objects made or moved since the last evaluation
+        bpy.context.view_layer.update()
     if isinstance(source, bpy.types.Collection):
         empties = _empties_of(source.all_objects)
         if not empties:

@@ -148,3 +148,39 @@ def test_mesh_without_cache_and_camera_are_refused(empty_scene):
         capture_from_source(cam, empty_scene)
     with pytest.raises(ValueError, match="holds no empties"):
         capture_from_source(bpy.data.collections.new("Nothing"), empty_scene)
+
+
+def test_compat_detects_the_action_layout_of_this_blender():
+    from mocap_labeler import compat
+
+    assert compat.HAS_SLOTTED_ACTIONS == ("slots" in bpy.types.Action.bl_rna.properties)
+    assert compat.HAS_SLOTTED_ACTIONS == (bpy.app.version >= (4, 4, 0))
+
+
+def test_mdd_mesh_cache_matches_evaluated_mesh(empty_scene, tmp_path):
+    """MDD (big-endian, with a time table) read directly equals what Blender shows."""
+    import struct
+
+    scene = empty_scene
+    scene.render.fps = 30
+    pts = np.random.default_rng(3).uniform(-1, 1, size=(12, 5, 3)).astype(np.float32)
+    pts[4, 2] = np.nan
+    path = tmp_path / "take.mdd"
+    with open(path, "wb") as f:
+        f.write(struct.pack(">ii", pts.shape[0], pts.shape[1]))
+        f.write((np.arange(pts.shape[0]) / 30.0).astype(">f4").tobytes())
+        f.write(pts.astype(">f4").tobytes())
+    mesh = bpy.data.meshes.new("M")
+    mesh.from_pydata([(0.0, 0.0, 0.0)] * pts.shape[1], [], [])
+    ob = bpy.data.objects.new("M", mesh)
+    scene.collection.objects.link(ob)
+    ob.location = (1.0, 2.0, 3.0)
+    mod = ob.modifiers.new("MC", "MESH_CACHE")
+    mod.cache_format, mod.filepath, mod.frame_start = "MDD", str(path), 1.0
+    cap, info = capture_from_source(ob, scene)
+    np.testing.assert_allclose(info.times, np.arange(12) + 1.0)
+    assert_same_points(cap.points, pts + np.array([1.0, 2.0, 3.0], dtype=np.float32))
+    buf = np.empty(pts.shape[1] * 3, dtype=np.float32)
+    scene.frame_set(7)
+    ob.evaluated_get(bpy.context.evaluated_depsgraph_get()).data.vertices.foreach_get("co", buf)
+    np.testing.assert_allclose(cap.points[6] - np.array([1.0, 2.0, 3.0]), buf.reshape(-1, 3), atol=1e-6)
