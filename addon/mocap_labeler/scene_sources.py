@@ -131,8 +131,8 @@ def _empties_of(objects) -> list:
 
 def _capture(points, labels, times, fps, kind, name) -> Capture:
     rate = fps / float(np.median(np.diff(times))) if len(times) > 1 else fps
-    first = int(round(times[0] * rate / fps)) if len(times) else 1
-    return Capture(points=points, labels=list(labels), rate=rate, first_frame=first, up_axis="Z",
+    # first_frame stays 1: scene times, not file frame numbers, place the rows (SourceInfo.times)
+    return Capture(points=points, labels=list(labels), rate=rate, first_frame=1, up_axis="Z",
                    meta={"source": name, "source_kind": kind})
 
 
