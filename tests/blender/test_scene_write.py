@@ -142,3 +142,29 @@ def test_armature_from_model_without_rig_follows_markers():
     assert np.median(err) < 0.001 and err.max() < 0.03, f"median {np.median(err):.4f}, max {err.max():.4f} m"
     # unseen markers ride on estimated joints: centimetres, not decimetres
     assert np.median(unseen) < 0.02 and unseen.max() < 0.15, (np.median(unseen), unseen.max())
+
+
+def test_armature_from_fitted_positions_follows_them_everywhere():
+    scene = open_fixture("04_rig_with_markers")
+    rig = scene.objects["Rig"]
+    model = model_from_rig(rig)
+    order = [make_fixtures.marker_names().index(n) for n in model.marker_set.marker_names]
+    fitted = make_fixtures.truth()[:, order].astype(np.float64)  # complete, in model order
+    times = make_fixtures.sample_times(100.0)
+    out = scene_write.write_armature_animation(scene, rig, model, fitted, times, "FromPositions")
+    truth = make_fixtures.truth()
+    err, unseen = marker_errors(scene, out, model, truth, np.ones(truth.shape[:2], bool), times, rows=(0, 80, 159))
+    assert len(unseen) == 0 and err.max() < 1e-4, err.max()
+
+
+def test_armature_writer_refuses_a_rig_without_the_segments():
+    scene = open_fixture("04_rig_with_markers")
+    rig = scene.objects["Rig"]
+    model = model_from_rig(rig)
+    other = scene_write.rig_from_rest(scene, markerset_from_dict(
+        {"segments": {"root": None}, "markers": {"A": "root"}}), np.zeros((1, 3)), "Other")
+    with pytest.raises(ValueError, match="no bone for segment"):
+        scene_write.write_armature_animation(scene, other, model, labeled_take(4),
+                                             make_fixtures.sample_times(100.0), "Bad")
+    with pytest.raises(ValueError, match="times are needed"):
+        scene_write.write_armature_animation(scene, rig, model, np.zeros((2, len(model.marker_set.marker_names), 3)), None, "Bad")
