@@ -14,8 +14,9 @@ Sources, as mocap reaches Blender today:
 
 Keys are read in bulk; the scene is evaluated (one frame_set per sample time,
 one batched read per time) only where keys alone cannot give positions:
-parents, constraints, drivers, NLA, F-curve modifiers, non-default Mesh Cache
-settings. Rows are the capture's own sample times (SourceInfo.times), never
+moving parents, constraints, drivers, NLA, F-curve modifiers, non-default
+Mesh Cache settings. A static parent (an importer's axis-conversion root) is
+applied as a fixed matrix, and such a container is not itself a trajectory. Rows are the capture's own sample times (SourceInfo.times), never
 resampled.
 """
 
@@ -121,12 +122,35 @@ def capture_from_source(source, scene) -> tuple[Capture, SourceInfo]:
 
 
 def _empties_of(objects) -> list:
+    """The trajectory empties among objects: an unanimated empty that is the
+    parent of others in the set is their container (importers use one for the
+    axis conversion), not a trajectory."""
     seen, out = set(), []
     for ob in objects:
         if ob.type == "EMPTY" and ob.name not in seen:
             seen.add(ob.name)
             out.append(ob)
-    return out
+    names = {ob.name for ob in out}
+    return [ob for ob in out
+            if compat.animation_fcurves(ob) or not any(child.name in names for child in ob.children)]
+
+
+def _is_static(ob) -> bool:
+    """Nothing animates the object's world matrix (its own channels or its parents')."""
+    if compat.animation_fcurves(ob) or _has_drivers(ob) or compat.nla_in_use(ob) or len(ob.constraints) > 0:
+        return False
+    return ob.parent is None or (ob.parent_type == "OBJECT" and _is_static(ob.parent))
+
+
+def _static_parent_matrix(ob):
+    """The fixed matrix taking an empty's location to world space (identity
+    without a parent), or None when its parent chain moves or is not a plain
+    object parent."""
+    if ob.parent is None:
+        return np.eye(4)
+    if ob.parent_type != "OBJECT" or not _is_static(ob.parent):
+        return None
+    return np.array(ob.parent.matrix_world, dtype=np.float64) @ np.array(ob.matrix_parent_inverse, dtype=np.float64)
 
 
 def _capture(points, labels, times, fps, kind, name) -> Capture:
@@ -194,15 +218,17 @@ def _evaluate_rows(scene, times: np.ndarray, rows, read_row) -> None:
 
 
 def _read_empties(empties, scene, name, fps):
-    plans = []
+    plans, parent_matrices = [], []
     for ob in empties:
-        fast = ob.parent is None and len(ob.constraints) == 0 and _keys_are_plain(ob)
+        parent_matrix = _static_parent_matrix(ob)
+        fast = parent_matrix is not None and len(ob.constraints) == 0 and _keys_are_plain(ob)
         fcurves = _fcurve_map(ob)
         keys = _channel_keys(fcurves, "location") if fast else None
         if keys is None:
             plans.append(("eval", _key_times(fcurves, "location")))
         else:
             plans.append(("keys", keys))
+        parent_matrices.append(parent_matrix)
     time_sets = []
     for how, data in plans:
         if how == "eval":
@@ -218,11 +244,13 @@ def _read_empties(empties, scene, name, fps):
         delta = np.array(ob.delta_location, dtype=np.float64)
         if how == "eval":
             evaluated.append(c)
-        elif isinstance(data, str):  # "static": never keyed
-            points[:, c] = np.array(ob.location, dtype=np.float64) + delta
+            continue
+        m = parent_matrices[c]
+        if isinstance(data, str):  # "static": never keyed
+            points[:, c] = _world(np.array(ob.location, dtype=np.float64) + delta, m)
         else:
             key_t, values = data
-            points[time_rows(times, key_t), c] = values + delta
+            points[time_rows(times, key_t), c] = _world(values + delta, m)
     if evaluated:
         _evaluate_empties(scene, empties, plans, evaluated, times, points)
     info = SourceInfo(EMPTIES, name, [ob.name for ob in empties], list(empties), times, fps, evaluated)

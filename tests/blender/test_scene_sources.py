@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from fixture_scenes import animation_snapshot, assert_same_points, make_fixtures, open_fixture
-from mocap_labeler import scene_sources
+from mocap_labeler import compat, scene_sources
 from mocap_labeler.scene_sources import capture_from_source, find_source
 
 
@@ -82,14 +82,22 @@ def test_parented_empty_is_read_by_evaluating_the_scene():
     expected, _, _ = make_fixtures.expected_unlabeled(seed=1)
     carrier = bpy.data.objects.new("Carrier", None)
     scene.collection.objects.link(carrier)  # not in the source collection
-    carrier.location = (0.5, -1.0, 0.25)
+    move = np.array([0.5, -1.0, 0.25])
+    carrier.location = (0.0, 0.0, 0.0)
+    carrier.keyframe_insert("location", frame=1)
+    carrier.location = move
+    carrier.keyframe_insert("location", frame=161)
+    for fc in compat.animation_fcurves(carrier):
+        for k in fc.keyframe_points:
+            k.interpolation = "LINEAR"
     child = scene.objects["U00"]
     child.parent = carrier
     child.matrix_parent_inverse.identity()
     cap, info = capture_from_source(find_source(scene, "Unlabeled"), scene)
     assert info.evaluated == [0]
     shifted = expected.copy()
-    shifted[:, 0] += np.array([0.5, -1.0, 0.25], dtype=np.float32)
+    times = make_fixtures.sample_times(100.0)
+    shifted[:, 0] += (((times - 1) / 160)[:, None] * move).astype(np.float32)
     assert_same_points(cap.points, shifted)
 
 
@@ -184,3 +192,21 @@ def test_mdd_mesh_cache_matches_evaluated_mesh(empty_scene, tmp_path):
     scene.frame_set(7)
     ob.evaluated_get(bpy.context.evaluated_depsgraph_get()).data.vertices.foreach_get("co", buf)
     np.testing.assert_allclose(cap.points[6] - np.array([1.0, 2.0, 3.0]), buf.reshape(-1, 3), atol=1e-6)
+
+
+def test_empties_under_a_static_root_are_read_from_keys_and_the_root_is_no_trajectory():
+    scene = open_fixture("01_empties")
+    expected, names, _ = make_fixtures.expected_unlabeled(seed=1)
+    col = find_source(scene, "Unlabeled")
+    root = bpy.data.objects.new("Root", None)
+    col.objects.link(root)
+    root.location = (0.2, 0.1, 0.0)
+    root.rotation_euler = (0.0, 0.0, 0.5)
+    bpy.context.view_layer.update()
+    for name in names:
+        scene.objects[name].parent = root
+        scene.objects[name].matrix_parent_inverse.identity()
+    cap, info = capture_from_source(col, scene)
+    assert cap.labels == names and info.evaluated == []
+    m = np.array(root.matrix_world)
+    assert_same_points(cap.points, (expected @ m[:3, :3].T + m[:3, 3]).astype(np.float32))
