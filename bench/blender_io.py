@@ -1,6 +1,7 @@
 """Scene I/O speed: a 10-minute 120 Hz take of 41 markers as empties (72,000
 frames), read with the bulk reader and written back as labeled empties,
-beside the frame_set approach (timed on a subset and extrapolated).
+beside the frame_set approach (timed on a subset and extrapolated); also an
+armature written to follow a synthetic walk of the same length.
 
 Run inside Blender with the add-on staged: `make bench-blender`
 (= tests/blender/run_blender_script.py build bench/blender_io.py [-- FRAMES]).
@@ -16,7 +17,7 @@ import numpy as np
 
 from mocap_labeler import compat, scene_sources, scene_write
 from mocap_labeler.fcurve_keys import write_keys
-from mocap_labeler.mocaplabel import Capture
+from mocap_labeler.mocaplabel import Capture, synthetic
 
 MARKERS = 41
 RATE = 120.0
@@ -91,6 +92,13 @@ def main(argv):
     t_write = time.perf_counter() - t0
     print(f"write labeled empties (bulk):    {t_write:7.2f} s")
     print(f"read + write:                    {t_read + t_write:7.2f} s   (target < 10 s)")
+
+    walk = synthetic.make_take("full", frames=frames, rate=RATE, tpose_frames=int(RATE))
+    t0 = time.perf_counter()
+    scene_write.write_armature_animation(scene, None, walk.model, walk.as_capture(), info.times, "Bench rig")
+    t_rig = time.perf_counter() - t0
+    print(f"write armature (synthetic walk, {walk.truth.shape[1]} markers, "
+          f"{len(walk.markerset.segment_names)} bones): {t_rig:5.2f} s")
 
     sample = min(FRAME_SET_SAMPLE, frames)
     t0 = time.perf_counter()

@@ -86,9 +86,6 @@ def capture_from_source(source, scene) -> tuple[Capture, SourceInfo]:
     says in the user's words what is wrong with a source.
     """
     fps = scene.render.fps / scene.render.fps_base
-    if scene == bpy.context.scene:
-        # world matrices of objects made or moved since the last evaluation
-        bpy.context.view_layer.update()
     if isinstance(source, bpy.types.Collection):
         empties = _empties_of(source.all_objects)
         if not empties:
@@ -150,6 +147,7 @@ def _static_parent_matrix(ob):
         return np.eye(4)
     if ob.parent_type != "OBJECT" or not _is_static(ob.parent):
         return None
+    _refresh(ob.users_scene[0] if ob.users_scene else bpy.context.scene)
     return np.array(ob.parent.matrix_world, dtype=np.float64) @ np.array(ob.matrix_parent_inverse, dtype=np.float64)
 
 
@@ -158,6 +156,14 @@ def _capture(points, labels, times, fps, kind, name) -> Capture:
     # first_frame stays 1: scene times, not file frame numbers, place the rows (SourceInfo.times)
     return Capture(points=points, labels=list(labels), rate=rate, first_frame=1, up_axis="Z",
                    meta={"source": name, "source_kind": kind})
+
+
+def _refresh(scene) -> None:
+    """Brings world matrices up to date for objects made or moved since the
+    last evaluation. Only paths that use matrix_world call it: the first
+    evaluation of a long take costs seconds, and plain keyed empties need none."""
+    if scene == bpy.context.scene:
+        bpy.context.view_layer.update()
 
 
 def _world(points: np.ndarray, matrix) -> np.ndarray:
@@ -291,6 +297,7 @@ def _bone_location_path(name: str) -> str:
 
 
 def _read_point_armature(ob, scene, fps):
+    _refresh(scene)
     bones = list(ob.data.bones)
     if not bones:
         raise ValueError(f"the armature '{ob.name}' has no bones")
@@ -363,6 +370,7 @@ def _mesh_cache_is_plain(ob, mod) -> bool:
 
 
 def _read_mesh_cache(ob, mod, scene, fps):
+    _refresh(scene)
     path = bpy.path.abspath(mod.filepath, library=ob.library)
     if not mod.filepath:
         raise ValueError(f"the Mesh Cache modifier of '{ob.name}' has no file")
@@ -410,6 +418,7 @@ def _read_cache_file(ob, scene, fps):
         from .mocaplabel import io as mocap_io
     except ImportError:
         raise ValueError("reading point-cache files needs mocaplabel.io, which this build lacks") from None
+    _refresh(scene)
     path = bpy.path.abspath(str(ob[PROP_POINT_CACHE]), library=ob.library)
     try:
         cap = mocap_io.read_capture(path)

@@ -127,19 +127,30 @@ def rigid_fit(rest: np.ndarray, observed: np.ndarray, weights: np.ndarray):
     co = (w[..., None] * obs).sum(axis=1) / safe
     a = (rest - cr[:, None]) * w[..., None]
     b = np.where(w[..., None] > 0, obs - co[:, None], 0.0)
-    h = np.einsum("fki,fkj->fij", a, b)
+    h = np.matmul(np.transpose(a, (0, 2, 1)), b)
     u, s, vt = np.linalg.svd(h)
-    d = np.sign(np.linalg.det(np.einsum("fji,fkj->fik", vt, u)))
+    v = np.transpose(vt, (0, 2, 1))
+    # det(V U^T) = det(V) det(U): -1 means the best orthogonal fit is a reflection
+    d = np.sign(np.linalg.det(v) * np.linalg.det(u))
     d[d == 0] = 1.0
-    fix = np.ones((frames, 3))
-    fix[:, 2] = d
-    rot = np.einsum("fji,fj,fkj->fik", vt, fix, u)
+    v[:, :, 2] *= d[:, None]
+    rot = np.matmul(v, np.transpose(u, (0, 2, 1)))
     out = np.tile(np.eye(4), (frames, 1, 1))
     out[:, :3, :3] = rot
     out[:, :3, 3] = co - np.einsum("fij,fj->fi", rot, cr)
     spread = np.sqrt(np.maximum(s[:, 1], 0.0) / safe[:, 0])
     ok = ((w > 0).sum(axis=1) >= 3) & (spread > 1e-4)
     return out, ok
+
+
+def _rigid_inverse(t: np.ndarray) -> np.ndarray:
+    """Inverse of (F,4,4) rigid transforms (transpose the rotation): far cheaper than linalg.inv."""
+    out = np.zeros_like(t)
+    rt = np.transpose(t[:, :3, :3], (0, 2, 1))
+    out[:, :3, :3] = rt
+    out[:, :3, 3] = -np.einsum("fij,fj->fi", rt, t[:, :3, 3])
+    out[:, 3, 3] = 1.0
+    return out
 
 
 def _hold_index(ok: np.ndarray) -> np.ndarray:
@@ -243,7 +254,7 @@ def fit_bone_poses(rig, model, positions: np.ndarray) -> dict:
         # Without a fit, keep the last pose relative to the parent (not in
         # armature space, where the parent moves on), then swing it about the
         # joint onto a lone seen marker.
-        relative = np.linalg.inv(follow) @ fit
+        relative = _rigid_inverse(follow) @ fit
         held = follow @ relative[_hold_index(ok)]
         held[ok] = fit[ok]
         count = seen[:, idx].sum(axis=1)
@@ -324,7 +335,7 @@ def write_armature_animation(scene, template_rig, model, labeled, times=None, na
         rest = np.array(bone.matrix_local, dtype=np.float64)
         parent_pose = poses[bone.parent.name] if bone.parent else np.tile(np.eye(4), (len(times), 1, 1))
         # basis = rest^-1 @ parent_pose^-1 @ pose @ rest  (pose transforms act on rest space)
-        basis = np.linalg.inv(rest) @ np.linalg.inv(parent_pose) @ poses[bone.name] @ rest
+        basis = np.linalg.inv(rest) @ _rigid_inverse(parent_pose) @ poses[bone.name] @ rest
         path = f'pose.bones["{bpy.utils.escape_identifier(bone.name)}"]'
         quat = _quaternions(basis[:, :3, :3])
         for axis in range(3):
