@@ -421,15 +421,13 @@ def _read_cache_file(ob, scene, fps):
     _refresh(scene)
     path = bpy.path.abspath(str(ob[PROP_POINT_CACHE]), library=ob.library)
     try:
-        cap = mocap_io.read_capture(path)
+        # a file without a rate (PC2, plain EXR) plays one sample per scene frame
+        cap = mocap_io.read_capture(path, z_up=True, rate=fps)
     except (OSError, RuntimeError) as e:
         raise ValueError(f"the point cache {path} of '{ob.name}' cannot be read: {e}") from None
     start = float(ob.get(PROP_POINT_CACHE_START, scene.frame_start))
     times = start + np.arange(cap.frames, dtype=np.float64) * fps / cap.rate
-    pts = cap.points
-    if cap.up_axis == "Y":  # Y-up file shown Z-up, as Blender's importers do
-        pts = np.stack([pts[..., 0], -pts[..., 2], pts[..., 1]], axis=-1)
-    points = _world(pts, ob.matrix_world)
+    points = _world(cap.points, ob.matrix_world)
     info = SourceInfo(POINT_CACHE_FILE, ob.name, list(cap.labels), [ob] * cap.columns, times, fps, [])
     capture = Capture(points=points, labels=list(cap.labels), rate=cap.rate, first_frame=cap.first_frame,
                       residuals=cap.residuals, up_axis="Z", meta=dict(cap.meta, source=ob.name,
