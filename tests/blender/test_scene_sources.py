@@ -210,3 +210,27 @@ def test_empties_under_a_static_root_are_read_from_keys_and_the_root_is_no_traje
     assert cap.labels == names and info.evaluated == []
     m = np.array(root.matrix_world)
     assert_same_points(cap.points, (expected @ m[:3, :3].T + m[:3, 3]).astype(np.float32))
+
+
+@pytest.mark.parametrize("ext", [".exr", ".pc2", ".trc"])
+def test_point_cache_file_property_reads_through_mocaplabel_io(empty_scene, tmp_path, ext):
+    mocap_io = pytest.importorskip("mocap_labeler.mocaplabel.io")
+    from mocap_labeler.mocaplabel import Capture
+
+    expected, names, _ = make_fixtures.expected_unlabeled(seed=1)
+    path = tmp_path / f"take{ext}"
+    mocap_io.write_capture(str(path), Capture(points=expected, labels=names, rate=100.0))
+    scene = empty_scene
+    scene.render.fps = 50
+    holder = bpy.data.objects.new("Cache", None)
+    scene.collection.objects.link(holder)
+    holder.location = (0.0, 1.0, 0.0)
+    holder[scene_sources.PROP_POINT_CACHE] = str(path)
+    holder[scene_sources.PROP_POINT_CACHE_START] = 10.0
+    cap, info = capture_from_source(holder, scene)
+    assert info.kind == scene_sources.POINT_CACHE_FILE
+    rate = cap.rate
+    if ext != ".pc2":  # PC2 keeps no rate: one sample per scene frame
+        assert rate == pytest.approx(100.0)
+    np.testing.assert_allclose(info.times, 10.0 + np.arange(len(expected)) * 50.0 / rate)
+    assert_same_points(cap.points, expected + np.array([0.0, 1.0, 0.0], dtype=np.float32), tol=2e-5)
