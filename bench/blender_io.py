@@ -101,6 +101,7 @@ def main(argv):
           f"{len(walk.markerset.segment_names)} bones): {t_rig:5.2f} s")
 
     sample = min(FRAME_SET_SAMPLE, frames)
+    scene.frame_set(int(info.times[-1]))  # the first evaluation of the scene is not per-frame cost
     t0 = time.perf_counter()
     frame_set_read(scene, list(col.objects), info.times, sample)
     t_fs = time.perf_counter() - t0

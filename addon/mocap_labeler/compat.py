@@ -5,7 +5,8 @@ are detected by feature (hasattr) where the API allows it:
 - 4.4 layered ("slotted") actions: F-curves live in a channelbag of the
   action's first keyframe strip, one per slot; `Action.fcurves` is only a proxy
   for the first slot in 4.4 and is gone in 5.0.
-- 4.0 bone collections replace armature layers (not needed by the scene layer).
+- 4.0 bone collections replace armature layers (not needed by the scene layer);
+  dict context overrides are gone: `context.temp_override` (3.2+) is the way.
 """
 
 from __future__ import annotations
@@ -104,3 +105,9 @@ def action_blend_is_plain(id_data) -> bool:
     if anim is None:
         return True
     return anim.action_blend_type == "REPLACE" and abs(anim.action_influence - 1.0) < 1e-6
+
+
+def context_override(**members):
+    """A context manager overriding context members (scene, view_layer,
+    active_object, ...) for operators called inside it."""
+    return bpy.context.temp_override(**members)

@@ -16,6 +16,7 @@ import bpy
 import numpy as np
 from mathutils import Matrix
 
+from . import compat
 from .mocaplabel import Capture, MarkerSet, SkeletonModel
 from .scene_sources import capture_from_source
 
@@ -219,23 +220,29 @@ def rig_from_rest(scene, markerset: MarkerSet, rest: np.ndarray, name: str):
     layout = joint_layout(markerset, np.asarray(rest, dtype=np.float64))
     arm = bpy.data.armatures.new(name)
     ob = bpy.data.objects.new(name, arm)
-    scene.collection.objects.link(ob)
-    view_layer = bpy.context.view_layer
-    previous = view_layer.objects.active
-    if bpy.context.mode != "OBJECT":
-        bpy.ops.object.mode_set(mode="OBJECT")
-    view_layer.objects.active = ob
-    bpy.ops.object.mode_set(mode="EDIT")
+    # Bones need edit mode, and every operator call re-evaluates the context's
+    # view layer: in a scene holding a long take that costs seconds per call,
+    # so the bones are made in a temporary scene holding only the new rig.
+    workshop = bpy.data.scenes.new(f"{name} (building)")
     try:
-        edit = arm.edit_bones
-        for seg, (head, tail) in zip(markerset.segment_names, layout):
-            eb = edit.new(seg)
-            eb.head, eb.tail = head.tolist(), tail.tolist()
-        for seg, parent in zip(markerset.segment_names, markerset.segment_parents):
-            if parent >= 0:
-                edit[seg].parent = edit[markerset.segment_names[parent]]
-                edit[seg].use_connect = False
+        workshop.collection.objects.link(ob)
+        view_layer = workshop.view_layers[0]
+        view_layer.objects.active = ob
+        with compat.context_override(scene=workshop, view_layer=view_layer, active_object=ob, object=ob,
+                                     selected_objects=[ob]):
+            bpy.ops.object.mode_set(mode="EDIT")
+            try:
+                edit = arm.edit_bones
+                for seg, (head, tail) in zip(markerset.segment_names, layout):
+                    eb = edit.new(seg)
+                    eb.head, eb.tail = head.tolist(), tail.tolist()
+                for seg, parent in zip(markerset.segment_names, markerset.segment_parents):
+                    if parent >= 0:
+                        edit[seg].parent = edit[markerset.segment_names[parent]]
+                        edit[seg].use_connect = False
+            finally:
+                bpy.ops.object.mode_set(mode="OBJECT")
+        scene.collection.objects.link(ob)
     finally:
-        bpy.ops.object.mode_set(mode="OBJECT")
-        view_layer.objects.active = previous
+        bpy.data.scenes.remove(workshop)
     return ob
