@@ -111,3 +111,11 @@ def context_override(**members):
     """A context manager overriding context members (scene, view_layer,
     active_object, ...) for operators called inside it."""
     return bpy.context.temp_override(**members)
+
+
+def disable_constraint(constraint) -> None:
+    """Turns a constraint off (`enabled` where it exists, the older `mute` otherwise)."""
+    if _has_property(type(constraint), "enabled"):
+        constraint.enabled = False
+    else:
+        constraint.mute = True

@@ -300,7 +300,8 @@ def write_armature_animation(scene, template_rig, model, labeled, times=None, na
         (e.g. fitted positions).
     times: (F,) scene frames; None maps the capture rate onto the scene fps.
     Every bone whose segment has markers gets location and quaternion keys at
-    every time. Returns the new object.
+    every time; the copy's bone constraints are turned off so nothing pulls
+    the bones off the markers. Returns the new object.
     """
     positions = _marker_positions(model, labeled)
     rate = labeled.rate if isinstance(labeled, Capture) else None
@@ -325,6 +326,10 @@ def write_armature_animation(scene, template_rig, model, labeled, times=None, na
     markers_on = {model.marker_set.segment_names[s] for s in model.marker_set.marker_segments}
     writer = compat.ChannelWriter(rig, f"{name}Action")
     for pb in rig.pose.bones:
+        # the copy's own constraints (IK, copy rotation...) would pull the bones
+        # off the markers; the user's rig keeps its constraints
+        for constraint in pb.constraints:
+            compat.disable_constraint(constraint)
         pb.rotation_mode = "QUATERNION"
         pb.location = (0.0, 0.0, 0.0)
         pb.rotation_quaternion = (1.0, 0.0, 0.0, 0.0)

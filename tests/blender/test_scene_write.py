@@ -105,12 +105,15 @@ def marker_errors(scene, rig, model, truth, seen, times, rows):
 def test_armature_copy_of_rig_follows_markers_and_rig_is_untouched():
     scene = open_fixture("04_rig_with_markers")
     rig = scene.objects["Rig"]
+    ik = rig.pose.bones["shank_r"].constraints.new("IK")  # a user's rig may carry IK
+    ik.target, ik.chain_count = scene.objects["RTOE"], 2
     before = animation_snapshot()
     model = model_from_rig(rig)
     cap = labeled_take(4)
     times = make_fixtures.sample_times(100.0)
     out = scene_write.write_armature_animation(scene, rig, model, cap, times, "Fitted")
     assert out != rig and out.data != rig.data and rig.animation_data is None
+    assert not rig.pose.bones["shank_r"].constraints[0].mute
     after = animation_snapshot()
     assert {k: after[k] for k in before} == before
     fcurves = compat.animation_fcurves(out)
