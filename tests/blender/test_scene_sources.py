@@ -234,3 +234,12 @@ def test_point_cache_file_property_reads_through_mocaplabel_io(empty_scene, tmp_
         assert rate == pytest.approx(100.0)
     np.testing.assert_allclose(info.times, 10.0 + np.arange(len(expected)) * 50.0 / rate)
     assert_same_points(cap.points, expected + np.array([0.0, 1.0, 0.0], dtype=np.float32), tol=2e-5)
+
+
+def test_a_selection_of_empties_is_a_source():
+    scene = open_fixture("01_empties")
+    expected, names, _ = make_fixtures.expected_unlabeled(seed=1)
+    picked = [scene.objects[n] for n in names[:5]]
+    cap, info = capture_from_source(picked, scene)
+    assert cap.labels == names[:5] and info.name == "selection"
+    assert_same_points(cap.points, expected[:, :5])
