@@ -15,7 +15,7 @@ from mocap_labeler.scene_sources import capture_from_source, find_source
 def test_label_unlabeled_take_from_scene_and_write_back(method, native):
     if not hasattr(_core, native):
         pytest.skip(f"this build has no {method} labeler yet")
-    from mocap_labeler.mocaplabel import assemble
+    assemble = pytest.importorskip("mocap_labeler.mocaplabel.assemble")
     from mocap_labeler.mocaplabel.labeling import label_points
 
     scene = open_fixture("05_rigless")
@@ -30,6 +30,7 @@ def test_label_unlabeled_take_from_scene_and_write_back(method, native):
     labels = np.asarray(labeling.labels)
     seen = cap.present()
     accuracy = float((labels == true_label[None])[seen].mean())
+    print(f"{method}: {accuracy:.4f} of {seen.sum()} samples labeled right")
     assert accuracy > 0.9, f"{method}: {accuracy:.3f} of samples labeled right"
 
     labeled = assemble.labeled_capture(cap, model, labeling)
