@@ -162,11 +162,9 @@ def joint_layout(markerset: MarkerSet, rest: np.ndarray) -> list[tuple]:
     """
     segs = markerset.segment_names
     parents = markerset.segment_parents
-    by_seg = markerset.markers_by_segment() if hasattr(markerset, "markers_by_segment") else None
-    if by_seg is None:
-        by_seg = [[] for _ in segs]
-        for m, s in enumerate(markerset.marker_segments):
-            by_seg[s].append(m)
+    by_seg: list[list[int]] = [[] for _ in segs]
+    for m, s in enumerate(markerset.marker_segments):
+        by_seg[s].append(m)
     clusters = [rest[idx] if idx else None for idx in by_seg]
     centres = [c.mean(axis=0) if c is not None else None for c in clusters]
     order = _topological(parents)

@@ -3,7 +3,6 @@ new armature that follows the labeled markers; sources untouched."""
 
 import math
 
-import bpy
 import numpy as np
 import pytest
 
