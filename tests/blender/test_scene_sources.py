@@ -219,7 +219,11 @@ def test_point_cache_file_property_reads_through_mocaplabel_io(empty_scene, tmp_
 
     expected, names, _ = make_fixtures.expected_unlabeled(seed=1)
     path = tmp_path / f"take{ext}"
-    mocap_io.write_capture(str(path), Capture(points=expected, labels=names, rate=100.0))
+    if ext == ".trc":  # TRC is Y-up by convention: store the take Y-up, read back Z-up
+        stored = np.stack([expected[..., 0], expected[..., 2], -expected[..., 1]], axis=-1)
+        mocap_io.write_capture(str(path), Capture(points=stored, labels=names, rate=100.0, up_axis="Y"))
+    else:
+        mocap_io.write_capture(str(path), Capture(points=expected, labels=names, rate=100.0))
     scene = empty_scene
     scene.render.fps = 50
     holder = bpy.data.objects.new("Cache", None)
