@@ -242,7 +242,10 @@ def _read_empties(empties, scene, name, fps):
         elif not isinstance(data, str):
             time_sets.append(data[0])
     times = merge_times(time_sets)
-    if len(times) == 0:
+    # An unkeyed empty beside keyed ones has no samples (a marker never seen
+    # is written that way); only a take with no keys at all is one static pose.
+    all_static = len(times) == 0
+    if all_static:
         times = np.array([float(scene.frame_current)])
     points = np.full((len(times), len(empties), 3), np.nan, dtype=np.float32)
     evaluated = []
@@ -253,7 +256,8 @@ def _read_empties(empties, scene, name, fps):
             continue
         m = parent_matrices[c]
         if isinstance(data, str):  # "static": never keyed
-            points[:, c] = _world(np.array(ob.location, dtype=np.float64) + delta, m)
+            if all_static:
+                points[:, c] = _world(np.array(ob.location, dtype=np.float64) + delta, m)
         else:
             key_t, values = data
             points[time_rows(times, key_t), c] = _world(values + delta, m)

@@ -3,6 +3,7 @@ new armature that follows the labeled markers; sources untouched."""
 
 import math
 
+import bpy
 import numpy as np
 import pytest
 
@@ -170,3 +171,55 @@ def test_armature_writer_refuses_a_rig_without_the_segments():
                                              make_fixtures.sample_times(100.0), "Bad")
     with pytest.raises(ValueError, match="times are needed"):
         scene_write.write_armature_animation(scene, rig, model, np.zeros((2, len(model.marker_set.marker_names), 3)), None, "Bad")
+
+
+def test_real_capture_round_trips_through_empties(empty_scene):
+    """A real C3D (with its real gaps) written as empties reads back identically."""
+    from conftest import SHARED_DATA
+
+    path = SHARED_DATA / "c3d_samples" / "sample01_Eb015pr.c3d"
+    if not path.exists():
+        pytest.skip("shared data is absent")
+    mocap_io = pytest.importorskip("mocap_labeler.mocaplabel.io")
+    cap = mocap_io.read_capture(str(path), z_up=True)
+    assert 0 < cap.missing_share() < 0.5
+    empty_scene.render.fps = 25
+    times = 1.0 + np.arange(cap.frames) * 25.0 / cap.rate
+    col = scene_write.write_labeled_empties(empty_scene, cap, None, times, "Real")
+    back, info = capture_from_source(col, empty_scene)
+    order = [info.columns.index(ob.name) for ob in col.objects]
+    assert [back.labels[i] for i in order] == [ob.name for ob in col.objects]
+    seen = cap.present()
+    keep = seen.any(axis=1)  # rows where nothing is seen have no keys at all
+    np.testing.assert_allclose(info.times, times[keep], atol=1e-4)
+    by_label = {ob["mocap_label"]: i for i, ob in zip(order, col.objects)}
+    for c, label in enumerate(cap.labels):
+        if label in by_label and seen[:, c].any():
+            got = back.points[:, by_label[label]]
+            np.testing.assert_array_equal(np.isfinite(got).all(axis=1), seen[keep, c])
+            np.testing.assert_allclose(got[seen[keep, c]], cap.points[keep][seen[keep, c], c], atol=1e-5)
+
+
+def test_a_never_seen_marker_is_an_unkeyed_empty_and_reads_back_missing(empty_scene):
+    pts = np.full((4, 2, 3), np.nan, dtype=np.float32)
+    pts[:, 0] = [[0, 0, 1], [0, 0, 2], [0, 0, 3], [0, 0, 4]]
+    cap = Capture(points=pts, labels=["Seen", "Never"], rate=10.0)
+    col = scene_write.write_labeled_empties(empty_scene, cap, None, [1.0, 2.0, 3.0, 4.0], "T")
+    never = [ob for ob in col.objects if ob["mocap_label"] == "Never"][0]
+    assert not compat.animation_fcurves(never)
+    back, info = capture_from_source(col, empty_scene)
+    missing = ~np.isfinite(back.points[:, info.columns.index(never.name)]).any(axis=1)
+    assert missing.all()
+
+
+def test_a_take_without_keys_is_one_static_pose(empty_scene):
+    col = bpy.data.collections.new("Static")
+    empty_scene.collection.children.link(col)
+    for i in range(3):
+        ob = bpy.data.objects.new(f"S{i}", None)
+        ob.location = (i, 0.0, 1.0)
+        col.objects.link(ob)
+    empty_scene.frame_set(5)
+    cap, info = capture_from_source(col, empty_scene)
+    assert cap.frames == 1 and info.times.tolist() == [5.0]
+    np.testing.assert_allclose(cap.points[0], [[0, 0, 1], [1, 0, 1], [2, 0, 1]])
