@@ -18,15 +18,9 @@ from mathutils import Matrix
 
 from . import compat
 from .mocaplabel import Capture, MarkerSet, SkeletonModel
-from .scene_sources import capture_from_source
+from .scene_sources import PROP_LABEL, capture_from_source, marker_label
 
-PROP_LABEL = "mocap_label"
 MIN_BONE_LENGTH = 0.02  # metres; shorter bones are lengthened so they can be seen and picked
-
-
-def marker_label(ob) -> str:
-    """The marker label of an empty: its `mocap_label` property, else its name."""
-    return str(ob.get(PROP_LABEL, ob.name))
 
 
 def _bone_tail_frame(rig, bone, pose: bool) -> Matrix:

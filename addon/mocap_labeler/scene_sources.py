@@ -29,7 +29,7 @@ import bpy
 import numpy as np
 
 from . import compat
-from .fcurve_keys import merge_times, read_keys, time_rows
+from .fcurve_keys import TIME_TOLERANCE, merge_times, read_keys, time_rows
 from .mocaplabel import Capture
 from .point_cache import read_mdd, read_pc2
 
@@ -40,6 +40,15 @@ POINT_CACHE_FILE = "POINT_CACHE_FILE"
 
 PROP_POINT_CACHE = "mocaplabel_point_cache"
 PROP_POINT_CACHE_START = "mocaplabel_point_cache_start"
+# Written on labeled empties: the exact label (the object name may carry a
+# .001 Blender added), and the labeling confidence animated beside location.
+PROP_LABEL = "mocap_label"
+PROP_CONFIDENCE = "confidence"
+
+
+def marker_label(ob) -> str:
+    """The marker label of an object: its `mocap_label` property, else its name."""
+    return str(ob.get(PROP_LABEL, ob.name))
 
 
 @dataclass
@@ -264,7 +273,28 @@ def _read_empties(empties, scene, name, fps):
     if evaluated:
         _evaluate_empties(scene, empties, plans, evaluated, times, points)
     info = SourceInfo(EMPTIES, name, [ob.name for ob in empties], list(empties), times, fps, evaluated)
-    return _capture(points, info.columns, times, fps, EMPTIES, name), info
+    capture = _capture(points, [marker_label(ob) for ob in empties], times, fps, EMPTIES, name)
+    capture.residuals = _confidence_keys(empties, times, capture.present())
+    return capture, info
+
+
+def _confidence_keys(empties, times, present):
+    """(F, C) residuals from the `confidence` keys labeled empties carry
+    (negative where a sample is missing, 0 where seen without a key), or None
+    when no column has them."""
+    residuals = np.where(present, 0.0, -1.0).astype(np.float32)
+    found = False
+    for c, ob in enumerate(empties):
+        fc = _fcurve_map(ob).get((f'["{PROP_CONFIDENCE}"]', 0))
+        if fc is None or fc.mute or len(fc.keyframe_points) == 0:
+            continue
+        key_t, values = read_keys(fc)
+        rows = np.searchsorted(times, key_t - TIME_TOLERANCE)
+        rows = np.clip(rows, 0, len(times) - 1)
+        hit = (np.abs(times[rows] - key_t) <= TIME_TOLERANCE) & present[rows, c]
+        residuals[rows[hit], c] = values[hit]
+        found = True
+    return residuals if found else None
 
 
 def _evaluate_empties(scene, empties, plans, evaluated, times, points):

@@ -19,9 +19,8 @@ import numpy as np
 from . import compat
 from .fcurve_keys import write_keys
 from .mocaplabel import Capture
-from .rig_template import PROP_LABEL, rig_from_rest
-
-PROP_CONFIDENCE = "confidence"
+from .rig_template import rig_from_rest
+from .scene_sources import PROP_CONFIDENCE, PROP_LABEL
 # Weight of a bone's joint (carried by the parent's fit) against one marker,
 # used only on frames where fewer than three of the segment's markers are
 # seen. Small, so the bone still follows its own markers closely; it fixes the

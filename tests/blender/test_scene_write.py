@@ -223,3 +223,17 @@ def test_a_take_without_keys_is_one_static_pose(empty_scene):
     cap, info = capture_from_source(col, empty_scene)
     assert cap.frames == 1 and info.times.tolist() == [5.0]
     np.testing.assert_allclose(cap.points[0], [[0, 0, 1], [1, 0, 1], [2, 0, 1]])
+
+
+def test_labeled_empties_read_back_with_exact_labels_and_confidence():
+    scene = open_fixture("05_rigless")  # "Static" already holds empties named by the labels
+    cap = labeled_take(5)
+    conf = np.random.default_rng(1).uniform(0.1, 1.0, size=(cap.frames, cap.columns)).astype(np.float32)
+    times = make_fixtures.sample_times(100.0)
+    col = scene_write.write_labeled_empties(scene, cap, conf, times, "Labeled")
+    assert any(ob.name != ob["mocap_label"] for ob in col.objects), "names should have clashed"
+    back, info = capture_from_source(col, scene)
+    order = [back.labels.index(label) for label in cap.labels]
+    seen = cap.present()
+    np.testing.assert_allclose(back.residuals[:, order][seen], conf[seen], atol=1e-6)
+    assert (back.residuals[:, order][~seen] < 0).all()
