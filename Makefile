@@ -10,7 +10,7 @@ APT_PACKAGES := cmake g++ make libeigen3-dev pybind11-dev libopenexr-dev libgtes
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 export PYTHONPATH := $(CURDIR)/$(BUILD)/python
 
-.PHONY: all deps build test test-cpp test-python test-blender demo bench fuzz clean
+.PHONY: all deps build test test-cpp test-python test-blender demo bench bench-blender fixtures fuzz clean
 
 all: build
 
@@ -49,6 +49,13 @@ demo: build
 
 bench: build
 	$(PYTHON) bench/speed.py
+
+# Regenerates blend_fixtures/*.blend from blend_fixtures/make_fixtures.py (commit the result).
+fixtures: build
+	$(PYTHON) tests/blender/run_blender_script.py $(BUILD) blend_fixtures/make_fixtures.py
+
+bench-blender: build
+	$(PYTHON) tests/blender/run_blender_script.py $(BUILD) bench/blender_io.py
 
 # libFuzzer runs of the file readers (clang, ASan, UBSan), FUZZ_SECONDS each,
 # starting from the seed corpus the project's own writers made.
