@@ -35,7 +35,7 @@ addon: build
 test: build test-cpp test-python test-blender
 
 test-cpp:
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	cd $(BUILD) && ctest --output-on-failure --no-tests=error -j $(JOBS)
 
 test-python:
 	$(PYTHON) -m pytest -q tests/python
