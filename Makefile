@@ -10,7 +10,7 @@ APT_PACKAGES := cmake g++ make libeigen3-dev pybind11-dev libopenexr-dev libgtes
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 export PYTHONPATH := $(CURDIR)/$(BUILD)/python
 
-.PHONY: all deps build test test-cpp test-python test-blender demo bench fuzz clean
+.PHONY: all deps build test test-cpp test-python test-blender demo bench bench-blender fixtures fuzz clean
 
 all: build
 
@@ -27,10 +27,15 @@ build: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=$(PYTHON)
 	cmake --build $(BUILD) -j $(JOBS)
 
+# The installable add-on zip in dist/ (see build_addon.py).
+.PHONY: addon
+addon: build
+	$(PYTHON) build_addon.py --no-build --build-dir $(BUILD)
+
 test: build test-cpp test-python test-blender
 
 test-cpp:
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	cd $(BUILD) && ctest --output-on-failure --no-tests=error -j $(JOBS)
 
 test-python:
 	$(PYTHON) -m pytest -q tests/python
@@ -40,9 +45,17 @@ test-blender:
 
 demo: build
 	$(PYTHON) -m mocaplabel demo
+	$(PYTHON) tools/addon_demo.py $(BUILD)
 
 bench: build
 	$(PYTHON) bench/speed.py
+
+# Regenerates blend_fixtures/*.blend from blend_fixtures/make_fixtures.py (commit the result).
+fixtures: build
+	$(PYTHON) tests/blender/run_blender_script.py $(BUILD) blend_fixtures/make_fixtures.py
+
+bench-blender: build
+	$(PYTHON) tests/blender/run_blender_script.py $(BUILD) bench/blender_io.py
 
 # libFuzzer runs of the file readers (clang, ASan, UBSan), FUZZ_SECONDS each,
 # starting from the seed corpus the project's own writers made.
