@@ -35,7 +35,8 @@ from their labels in bench/markersets (physical markers only: no virtual points 
 the Motion Analysis full-body walk and jump, the Innovative Sports Training lower-body gait (its
 static pose is the "static" template), the Vicon CGM2.4 lower-limb walk and the Eb015 cluster
 gait. They run the same scenarios; "other" only for the MAC walk, whose template is then the other
-subject's jump (its fullest labeled frame; template column "take"); for the lower-body sets "arm" is
+subject's jump (its fullest labeled frame; template column "take"), and the other way round (row
+"mac_jump2 (25)": the jump in the walk's 25 markers from the walker's frame); for the lower-body sets "arm" is
 the left shank and foot (tibia_l, foot_l) gone for 2 s. Without a static trial only "own" runs.
 Leading and trailing frames seeing none of a set's markers are trimmed (the SOM cannot start on an
 empty frame). The takes are short (134-493 frames): none is subsampled.
@@ -75,19 +76,23 @@ MARKERSETS = ROOT / "bench" / "markersets"  # hand-written from the C3D files' l
 # same subject's static trial or None, segments gone 2 s in scenario "arm", names the marker set
 # uses: "labels" or "descriptions" (the Motion Analysis files label the medial knee and ankle like
 # the lateral ones, RKNE twice; their point descriptions tell them apart), another subject's take
-# or None: its fullest labeled frame is the template of scenario "other" (template column "take")).
+# or None: its fullest labeled frame is the template of scenario "other" (template column "take"),
+# the scenarios to run or None for all).
 LOWER_LIMB = ["tibia_l", "foot_l"]  # "arm" for the lower-body sets: the left shank and foot
 C3D_TAKES = [
     # Walk1 and Jump2 are two subjects (shank 44 vs 38.5 cm): the jump's first frame labels the walk
     ("mac_walk1", "sample00_Motion_Analysis_Corporation_Walk1.c3d", "mac_full_body_25.markerset.json",
-     None, ARM_SEGMENTS, "descriptions", "sample00_Motion_Analysis_Corporation_Sample_Jump2.c3d"),
+     None, ARM_SEGMENTS, "descriptions", "sample00_Motion_Analysis_Corporation_Sample_Jump2.c3d", None),
     ("mac_jump2", "sample00_Motion_Analysis_Corporation_Sample_Jump2.c3d", "mac_full_body_29.markerset.json",
-     None, ARM_SEGMENTS, "descriptions", None),
+     None, ARM_SEGMENTS, "descriptions", None, None),
+    # the other way round: the jump in the walk's 25 markers, labeled from the walker's frame
+    ("mac_jump2 (25)", "sample00_Motion_Analysis_Corporation_Sample_Jump2.c3d", "mac_full_body_25.markerset.json",
+     None, ARM_SEGMENTS, "descriptions", "sample00_Motion_Analysis_Corporation_Walk1.c3d", ["other"]),
     ("ist_gait", "sample00_Innovative_Sports_Training_Gait_with_EMG.c3d", "ist_lower_body_24.markerset.json",
-     "sample00_Innovative_Sports_Training_Static_Pose.c3d", LOWER_LIMB, "labels", None),
+     "sample00_Innovative_Sports_Training_Static_Pose.c3d", LOWER_LIMB, "labels", None, None),
     ("cgm24_walk", "sample00_Vicon_Motion_Systems_pyCGM2_lower_limb_CGM24_Walking01.c3d",
-     "cgm24_lower_limb_28.markerset.json", None, LOWER_LIMB, "labels", None),
-    ("eb015_gait", "sample01_Eb015pr.c3d", "eb015_clusters_26.markerset.json", None, LOWER_LIMB, "labels", None),
+     "cgm24_lower_limb_28.markerset.json", None, LOWER_LIMB, "labels", None, None),
+    ("eb015_gait", "sample01_Eb015pr.c3d", "eb015_clusters_26.markerset.json", None, LOWER_LIMB, "labels", None, None),
 ]
 ARM_SECONDS = 2.0
 SEED = 2026
@@ -286,7 +291,7 @@ def trimmed(capture, markerset):
 def c3d_takes(folder, scenario_names, kinds, methods):
     """The labeled C3D samples with the hand-written marker sets of bench/markersets: the static
     trial where the subject has one, else only the take's own labels as the template."""
-    for row, motion, set_file, static, arm_segments, names, other in C3D_TAKES:
+    for row, motion, set_file, static, arm_segments, names, other, only in C3D_TAKES:
         if not (folder / motion).is_file():
             print(f"{row:<22}missing {motion}: skipped")
             continue
@@ -301,8 +306,8 @@ def c3d_takes(folder, scenario_names, kinds, methods):
             other_truth = scenarios.truth_from_capture(trimmed(read(folder / other, names), markerset), markerset)
             templates["other"] = own_labels_model(markerset, other_truth, None)
             templates["other_kind"] = "take"
-        run_take(row, capture, markerset, templates, [s for s in scenario_names if s != "other" or other],
-                 kinds, methods, arm_segments)
+        wanted = [s for s in scenario_names if (s != "other" or other) and (only is None or s in only)]
+        run_take(row, capture, markerset, templates, wanted, kinds, methods, arm_segments)
 
 
 def main(argv=None) -> int:
