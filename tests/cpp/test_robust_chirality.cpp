@@ -15,26 +15,12 @@
 #include "mocaplabel/robust/body_model.hpp"
 #include "mocaplabel/robust/chirality_check.hpp"
 #include "mocaplabel/robust/swap_check.hpp"
+#include "test_robust_figure.hpp"
 
 namespace mocaplabel::robust {
 namespace {
 
-// Z up, 1.8 m; the pelvis p1/p2 mirror each other about x = 0.
-SkeletonModel figure() {
-  MarkerSet set("fig", {"pelvis", "torso", "head", "thigh_l", "thigh_r", "arm_l", "arm_r"}, {-1, 0, 1, 0, 0, 1, 1},
-                {"p1", "p2", "p3", "t1", "t2", "t3", "h1", "h2", "h3", "tl1", "tl2", "tl3", "tr1", "tr2", "tr3", "al1",
-                 "al2", "ar1", "ar2"},
-                {0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4, 4, 5, 5, 6, 6});
-  Positions rest(19, 3);
-  rest << 0.12, 0.08, 1.0, -0.12, 0.08, 1.0, 0.0, -0.1, 1.05,  // pelvis
-      0.0, 0.1, 1.35, 0.18, -0.02, 1.45, -0.18, -0.02, 1.45,     // torso
-      0.07, 0.05, 1.7, -0.07, 0.05, 1.7, 0.0, -0.02, 1.8,        // head
-      -0.1, 0.06, 0.8, -0.14, 0.0, 0.6, -0.1, -0.06, 0.45,       // thigh_l
-      0.1, 0.06, 0.8, 0.14, 0.0, 0.62, 0.1, -0.05, 0.42,         // thigh_r
-      -0.25, 0.0, 1.25, -0.28, 0.04, 1.0,                        // arm_l
-      0.25, 0.0, 1.25, 0.28, 0.04, 1.0;                          // arm_r
-  return SkeletonModel(set, rest);
-}
+using robust_test::figure;
 
 // frames x markers points, slot = marker: the other subject turned and moved
 // at random, with 2 mm of noise per coordinate.

@@ -63,5 +63,19 @@ TEST(RobustRigidFit, WeightsPickTheTrustedPoints) {
   EXPECT_LT(fit.translation.norm(), 1e-9);
 }
 
+// The exchange checks compare these residuals: none for the shape moved and
+// scaled, a clear one once two of its points are exchanged.
+TEST(RobustRigidFit, SimilarityResidualIgnoresPoseAndSizeNotAnExchange) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::MatrixX3d shape(4, 3);
+  for (int i = 0; i < 4; ++i) shape.row(i) << u(rng), u(rng), u(rng);
+  const Eigen::Matrix3d r = random_rotation(rng);
+  Eigen::MatrixX3d seen = (0.7 * shape * r.transpose()).rowwise() + Eigen::RowVector3d(2.0, -1.0, 0.5);
+  EXPECT_LT(similarity_residual(shape, seen), 1e-18);
+  seen.row(0).swap(seen.row(1));
+  EXPECT_GT(similarity_residual(shape, seen), 1e-3);
+}
+
 }  // namespace
 }  // namespace mocaplabel::robust

@@ -110,14 +110,6 @@ Vote vote(const PointFrames& take, const Samples& samples, int a, int b, const s
   return {static_cast<double>(mirrored) / seen, agreement / seen};
 }
 
-double shape_residual(const Eigen::MatrixX3d& shape, const Eigen::MatrixX3d& seen) {
-  const RigidTransform t = fit_rigid(shape, seen, {}, true);
-  double r = 0.0;
-  for (Eigen::Index k = 0; k < shape.rows(); ++k)
-    r += (t.apply(shape.row(k).transpose()) - seen.row(k).transpose()).squaredNorm();
-  return r;
-}
-
 // True when the fit set's shape fits the labels far better than with a and
 // b exchanged, summed over the sampled frames that see the whole set.
 bool distances_keep(const FitSet& set, const PointFrames& take, const Samples& samples, int a, int b) {
@@ -138,9 +130,9 @@ bool distances_keep(const FitSet& set, const PointFrames& take, const Samples& s
       else seen.row(i) = take.at(samples.frames[k], s).transpose();
     }
     if (!all) continue;
-    now += shape_residual(set.shape, seen);
+    now += similarity_residual(set.shape, seen);
     seen.row(ia).swap(seen.row(ib));
-    exchanged += shape_residual(set.shape, seen);
+    exchanged += similarity_residual(set.shape, seen);
   }
   return exchanged > kDistanceVeto * now;
 }
@@ -269,9 +261,9 @@ Index exchange_mirrored_frames(const BodyModel& body, const PointFrames& take, s
         else seen.row(i) = take.at(f, s).transpose();
       }
       if (all) {
-        const double now = shape_residual(set.shape, seen);
+        const double now = similarity_residual(set.shape, seen);
         seen.row(best->ia).swap(seen.row(best->ib));
-        if (shape_residual(set.shape, seen) > kDistanceVeto * now) continue;
+        if (similarity_residual(set.shape, seen) > kDistanceVeto * now) continue;
       }
       lab[sa] = best->b;
       lab[sb] = best->a;

@@ -43,4 +43,12 @@ RigidTransform fit_rigid(const Eigen::MatrixX3d& src, const Eigen::MatrixX3d& ds
   return t;
 }
 
+double similarity_residual(const Eigen::MatrixX3d& shape, const Eigen::MatrixX3d& seen) {
+  const RigidTransform t = fit_rigid(shape, seen, {}, true);
+  double r = 0.0;
+  for (Eigen::Index k = 0; k < shape.rows(); ++k)
+    r += (t.apply(shape.row(k).transpose()) - seen.row(k).transpose()).squaredNorm();
+  return r;
+}
+
 }  // namespace mocaplabel::robust

@@ -32,13 +32,6 @@ std::vector<double> sorted_lengths(const Eigen::MatrixX3d& x) {
   return d;
 }
 
-double residual(const Eigen::MatrixX3d& shape, const Eigen::MatrixX3d& seen) {
-  const RigidTransform t = fit_rigid(shape, seen, {}, true);
-  double r = 0.0;
-  for (Eigen::Index k = 0; k < shape.rows(); ++k) r += (t.apply(shape.row(k).transpose()) - seen.row(k).transpose()).squaredNorm();
-  return r;
-}
-
 
 double signed_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
                      const Eigen::Vector3d& d) {
@@ -78,11 +71,11 @@ int exchange_mirrored_labels(const BodyModel& body, const PointFrames& take, std
       if (!all) continue;
       ++complete;
       lengths_seen.push_back(sorted_lengths(seen));
-      const double now = residual(shape, seen);
+      const double now = similarity_residual(shape, seen);
       for (int a = 0; a < own; ++a)
         for (int b = a + 1; b < own; ++b) {
           seen.row(a).swap(seen.row(b));
-          if (residual(shape, seen) < kFrameRatio * now) ++votes[static_cast<size_t>(a * own + b)];
+          if (similarity_residual(shape, seen) < kFrameRatio * now) ++votes[static_cast<size_t>(a * own + b)];
           seen.row(a).swap(seen.row(b));
         }
     }
@@ -168,7 +161,7 @@ int exchange_by_handedness(const BodyModel& body, const PointFrames& take, std::
             if (s < 0) all = false;
             else own.row(r) = take.at(f, s).transpose();
           }
-          if (all) total += residual(ref.topRows(3), own);
+          if (all) total += similarity_residual(ref.topRows(3), own);
         }
         if (total < best) best = total, ba = set.markers[static_cast<size_t>(i)], bb = set.markers[static_cast<size_t>(j)];
       }

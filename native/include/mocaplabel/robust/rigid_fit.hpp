@@ -25,4 +25,9 @@ struct RigidTransform {
 RigidTransform fit_rigid(const Eigen::MatrixX3d& src, const Eigen::MatrixX3d& dst, const std::vector<double>& weights,
                          bool with_scale = false);
 
+// Sum of squared distances left after the best similarity fit (rotation,
+// translation, uniform scale) of shape onto seen (n x 3, matching rows): how
+// well a segment's shape, at any size, explains what the labels say it sees.
+double similarity_residual(const Eigen::MatrixX3d& shape, const Eigen::MatrixX3d& seen);
+
 }  // namespace mocaplabel::robust
