@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -94,6 +95,24 @@ TEST(RobustChirality, TwoMarkerLimbAndThreeMarkerSegmentsAreUndone) {
     exchange(labels, a, b);
     EXPECT_EQ(exchange_by_chirality(body, take, labels.data()), 1) << a << "<->" << b;
     EXPECT_EQ(labels, identity_labels(frames, markers)) << a << "<->" << b;
+  }
+}
+
+// Three markers of a segment labeled round (a rotation no exchange of two
+// undoes): the shape check tries the two rotations of every triple too, on
+// the torso's and the left thigh's own three, either way round.
+TEST(RobustSwapCheck, ThreeLabelsRotatedAreUndone) {
+  const SkeletonModel model = figure();
+  const BodyModel body(model);
+  std::mt19937 rng(10);
+  const int frames = 40, markers = model.marker_count();
+  const std::vector<float> xyz = another_subject_take(model, frames, rng);
+  const PointFrames take{xyz.data(), frames, markers};
+  for (const auto& [a, b, c] : std::vector<std::tuple<int, int, int>>{{3, 4, 5}, {5, 4, 3}, {9, 10, 11}}) {
+    std::vector<std::int32_t> labels = identity_labels(frames, markers);
+    for (auto& l : labels) l = l == a ? b : (l == b ? c : (l == c ? a : l));
+    EXPECT_EQ(exchange_mirrored_labels(body, take, labels.data()), 1) << a << "->" << b << "->" << c;
+    EXPECT_EQ(labels, identity_labels(frames, markers)) << a << "->" << b << "->" << c;
   }
 }
 

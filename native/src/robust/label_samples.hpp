@@ -23,6 +23,18 @@ inline void exchange_everywhere(Index cells, std::int32_t* labels, int a, int b)
   }
 }
 
+// Relabels the whole take by a permutation of a few markers: every label
+// from[i] becomes to[i] (a pair exchange is {a, b} -> {b, a}).
+inline void relabel_everywhere(Index cells, std::int32_t* labels, const std::vector<int>& from,
+                               const std::vector<int>& to) {
+  for (Index c = 0; c < cells; ++c)
+    for (size_t i = 0; i < from.size(); ++i)
+      if (labels[c] == from[i]) {
+        labels[c] = to[i];
+        break;
+      }
+}
+
 // Marker -> slot of every sampled frame (at most kMaxSamples spread over the
 // take), built once per check instead of once per pair.
 struct Samples {
@@ -43,6 +55,15 @@ struct Samples {
   }
   void exchange(int a, int b) {
     for (auto& row : slots) std::swap(row[static_cast<size_t>(a)], row[static_cast<size_t>(b)]);
+  }
+  // The slots after relabel_everywhere(from, to): marker to[i] now has the
+  // slot marker from[i] had.
+  void relabel(const std::vector<int>& from, const std::vector<int>& to) {
+    for (auto& row : slots) {
+      std::vector<Index> old;
+      for (const int m : from) old.push_back(row[static_cast<size_t>(m)]);
+      for (size_t i = 0; i < to.size(); ++i) row[static_cast<size_t>(to[i])] = old[i];
+    }
   }
 };
 

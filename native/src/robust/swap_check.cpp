@@ -13,6 +13,7 @@ namespace mocaplabel::robust {
 namespace {
 
 using label_samples::exchange_everywhere;
+using label_samples::relabel_everywhere;
 using label_samples::Samples;
 
 // A frame votes for an exchange when it cuts the residual to a small part
@@ -33,6 +34,51 @@ std::vector<double> sorted_lengths(const Eigen::MatrixX3d& x) {
 }
 
 
+// A hypothesis about a fit set's labels: the point labeled with row
+// sources[t]'s marker is really row rows[t]'s marker.
+struct Relabeling {
+  std::vector<int> rows, sources;
+};
+
+// Every exchange of two own rows, then every rotation of three rows among
+// the first `used` (3! - 1 - 3 = 2 per triple): a template of another build
+// can leave three markers of a segment labeled round, which no exchange of
+// two undoes. Fit sets have few markers, so the 3! orders stay cheap.
+std::vector<Relabeling> relabelings(int own, int used) {
+  std::vector<Relabeling> out;
+  for (int a = 0; a < own; ++a)
+    for (int b = a + 1; b < own; ++b) out.push_back({{a, b}, {b, a}});
+  for (int a = 0; a < used; ++a)
+    for (int b = a + 1; b < used; ++b)
+      for (int c = b + 1; c < used; ++c) {
+        if ((a < own) + (b < own) + (c < own) < 2) continue;  // at least two of the segment's own
+        out.push_back({{a, b, c}, {b, c, a}});
+        out.push_back({{a, b, c}, {c, a, b}});
+      }
+  return out;
+}
+
+Eigen::MatrixX3d relabeled(const Eigen::MatrixX3d& seen, const Relabeling& r) {
+  Eigen::MatrixX3d out = seen;
+  for (size_t t = 0; t < r.rows.size(); ++t) out.row(r.rows[t]) = seen.row(r.sources[t]);
+  return out;
+}
+
+// The largest change of a template distance that the relabeling makes.
+double separation(const Eigen::MatrixX3d& shape, const Relabeling& r) {
+  std::vector<Eigen::Index> source(static_cast<size_t>(shape.rows()));
+  for (Eigen::Index i = 0; i < shape.rows(); ++i) source[static_cast<size_t>(i)] = i;
+  for (size_t t = 0; t < r.rows.size(); ++t) source[static_cast<size_t>(r.rows[t])] = r.sources[t];
+  double out = 0.0;
+  for (Eigen::Index i = 0; i < shape.rows(); ++i)
+    for (Eigen::Index j = i + 1; j < shape.rows(); ++j) {
+      const double now = (shape.row(i) - shape.row(j)).norm();
+      const double then = (shape.row(source[static_cast<size_t>(i)]) - shape.row(source[static_cast<size_t>(j)])).norm();
+      out = std::max(out, std::abs(now - then));
+    }
+  return out;
+}
+
 double signed_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
                      const Eigen::Vector3d& d) {
   return (b - a).cross(c - a).dot(d - a);
@@ -49,11 +95,12 @@ int exchange_mirrored_labels(const BodyModel& body, const PointFrames& take, std
     // marker moves with the joint). Two: with the parent's marker, the
     // triangle's unequal sides decide.
     if (set.own < 2) continue;
-    const int own = set.own;
-    const size_t used = own >= 3 ? static_cast<size_t>(own) : set.markers.size();
+    const size_t used = set.own >= 3 ? static_cast<size_t>(set.own) : set.markers.size();
     if (used < 3) continue;
     const Eigen::MatrixX3d shape = set.shape.topRows(static_cast<Eigen::Index>(used));
-    std::vector<int> votes(static_cast<size_t>(own * own), 0);
+    const std::vector<Relabeling> candidates = relabelings(set.own, static_cast<int>(used));
+    std::vector<int> votes(candidates.size(), 0);
+    std::vector<double> residuals(candidates.size(), 0.0);
     // The set's distances regardless of labels, per sampled frame: tells
     // whether the template has this subject's shape at all.
     std::vector<std::vector<double>> lengths_seen;
@@ -72,22 +119,23 @@ int exchange_mirrored_labels(const BodyModel& body, const PointFrames& take, std
       ++complete;
       lengths_seen.push_back(sorted_lengths(seen));
       const double now = similarity_residual(shape, seen);
-      for (int a = 0; a < own; ++a)
-        for (int b = a + 1; b < own; ++b) {
-          seen.row(a).swap(seen.row(b));
-          if (similarity_residual(shape, seen) < kFrameRatio * now) ++votes[static_cast<size_t>(a * own + b)];
-          seen.row(a).swap(seen.row(b));
-        }
+      for (size_t c = 0; c < candidates.size(); ++c) {
+        const double r = similarity_residual(shape, relabeled(seen, candidates[c]));
+        residuals[c] += r;
+        if (r < kFrameRatio * now) ++votes[c];
+      }
     }
     if (complete == 0) continue;
-    // The most voted pair only: one exchange per set and take.
-    int best = -1, best_votes = 0;
-    for (int k = 0; k < own * own; ++k)
-      if (votes[static_cast<size_t>(k)] > best_votes) best_votes = votes[static_cast<size_t>(k)], best = k;
-    if (best < 0 || best_votes < kMajority * complete) continue;
-    const int ia = best / own, ib = best % own;
+    // The most voted relabeling only, one per set and take. A rotation of
+    // three is also cut by the exchange that puts one of them right: on a
+    // tie the one that fits best wins.
+    size_t best = 0;
+    for (size_t c = 1; c < candidates.size(); ++c)
+      if (votes[c] > votes[best] || (votes[c] == votes[best] && residuals[c] < residuals[best])) best = c;
+    if (votes[best] == 0 || votes[best] < kMajority * complete) continue;
+    const Relabeling& chosen = candidates[best];
     // Trust the vote only when the template's distances match the subject's
-    // better than half of what the exchange changes them by.
+    // better than half of what the relabeling changes them by.
     const std::vector<double> reference = sorted_lengths(shape);
     double mismatch = 0.0;
     for (size_t k = 0; k < reference.size(); ++k) {
@@ -96,20 +144,18 @@ int exchange_mirrored_labels(const BodyModel& body, const PointFrames& take, std
       std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
       mismatch = std::max(mismatch, std::abs(v[v.size() / 2] - reference[k]));
     }
-    double separation = 0.0;
-    for (Eigen::Index k = 0; k < shape.rows(); ++k) {
-      if (k == ia || k == ib) continue;
-      separation = std::max(separation, std::abs((shape.row(ia) - shape.row(k)).norm() - (shape.row(ib) - shape.row(k)).norm()));
+    if (mismatch >= 0.5 * separation(shape, chosen)) continue;
+    std::vector<int> from, to;
+    for (size_t t = 0; t < chosen.rows.size(); ++t) {
+      from.push_back(set.markers[static_cast<size_t>(chosen.sources[t])]);
+      to.push_back(set.markers[static_cast<size_t>(chosen.rows[t])]);
     }
-    if (mismatch >= 0.5 * separation) continue;
-    const int ma = set.markers[static_cast<size_t>(ia)], mb = set.markers[static_cast<size_t>(ib)];
-    exchange_everywhere(take.frames * take.points, labels, ma, mb);
-    samples.exchange(ma, mb);
+    relabel_everywhere(take.frames * take.points, labels, from, to);
+    samples.relabel(from, to);
     ++exchanged;
   }
   return exchanged;
 }
-
 
 int exchange_by_handedness(const BodyModel& body, const PointFrames& take, std::int32_t* labels) {
   const int n_markers = body.marker_count();
