@@ -56,45 +56,50 @@ void exchange(std::vector<std::int32_t>& labels, int a, int b) {
   for (auto& l : labels) l = l == a ? b : (l == b ? a : l);
 }
 
+// The figure as the template and a 40-frame take of the other subject, with
+// the labels that are right (slot = marker).
+struct AnotherSubject {
+  static constexpr int frames = 40;
+  SkeletonModel model = figure();
+  BodyModel body{model};
+  int markers = model.marker_count();
+  std::vector<float> xyz;
+  PointFrames take;
+
+  explicit AnotherSubject(unsigned seed) {
+    std::mt19937 rng(seed);
+    xyz = another_subject_take(model, frames, rng);
+    take = PointFrames{xyz.data(), frames, markers};
+  }
+  AnotherSubject(const AnotherSubject&) = delete;  // take points into xyz
+  AnotherSubject& operator=(const AnotherSubject&) = delete;
+  std::vector<std::int32_t> right_labels() const { return identity_labels(frames, markers); }
+};
+
 TEST(RobustChirality, RightLabelsAreKept) {
-  const SkeletonModel model = figure();
-  const BodyModel body(model);
-  std::mt19937 rng(5);
-  const int frames = 40, markers = model.marker_count();
-  const std::vector<float> xyz = another_subject_take(model, frames, rng);
-  const PointFrames take{xyz.data(), frames, markers};
-  std::vector<std::int32_t> labels = identity_labels(frames, markers);
-  EXPECT_EQ(exchange_by_chirality(body, take, labels.data()), 0);
-  EXPECT_EQ(labels, identity_labels(frames, markers));
+  const AnotherSubject x(5);
+  std::vector<std::int32_t> labels = x.right_labels();
+  EXPECT_EQ(exchange_by_chirality(x.body, x.take, labels.data()), 0);
+  EXPECT_EQ(labels, x.right_labels());
 }
 
 TEST(RobustChirality, MirroredSymmetricPelvisIsUndoneWhereDistancesCannot) {
-  const SkeletonModel model = figure();
-  const BodyModel body(model);
-  std::mt19937 rng(6);
-  const int frames = 40, markers = model.marker_count();
-  const std::vector<float> xyz = another_subject_take(model, frames, rng);
-  const PointFrames take{xyz.data(), frames, markers};
-  std::vector<std::int32_t> labels = identity_labels(frames, markers);
+  const AnotherSubject x(6);
+  std::vector<std::int32_t> labels = x.right_labels();
   exchange(labels, 0, 1);  // p1 <-> p2
   std::vector<std::int32_t> by_shape = labels;
-  EXPECT_EQ(exchange_mirrored_labels(body, take, by_shape.data()), 0);  // the shape is symmetric
-  EXPECT_EQ(exchange_by_chirality(body, take, labels.data()), 1);
-  EXPECT_EQ(labels, identity_labels(frames, markers));
+  EXPECT_EQ(exchange_mirrored_labels(x.body, x.take, by_shape.data()), 0);  // the shape is symmetric
+  EXPECT_EQ(exchange_by_chirality(x.body, x.take, labels.data()), 1);
+  EXPECT_EQ(labels, x.right_labels());
 }
 
 TEST(RobustChirality, TwoMarkerLimbAndThreeMarkerSegmentsAreUndone) {
-  const SkeletonModel model = figure();
-  const BodyModel body(model);
-  std::mt19937 rng(7);
-  const int frames = 40, markers = model.marker_count();
-  const std::vector<float> xyz = another_subject_take(model, frames, rng);
-  const PointFrames take{xyz.data(), frames, markers};
+  const AnotherSubject x(7);
   for (const auto& [a, b] : std::vector<std::pair<int, int>>{{15, 16}, {6, 7}, {9, 10}, {4, 5}}) {
-    std::vector<std::int32_t> labels = identity_labels(frames, markers);
+    std::vector<std::int32_t> labels = x.right_labels();
     exchange(labels, a, b);
-    EXPECT_EQ(exchange_by_chirality(body, take, labels.data()), 1) << a << "<->" << b;
-    EXPECT_EQ(labels, identity_labels(frames, markers)) << a << "<->" << b;
+    EXPECT_EQ(exchange_by_chirality(x.body, x.take, labels.data()), 1) << a << "<->" << b;
+    EXPECT_EQ(labels, x.right_labels()) << a << "<->" << b;
   }
 }
 
@@ -102,35 +107,25 @@ TEST(RobustChirality, TwoMarkerLimbAndThreeMarkerSegmentsAreUndone) {
 // undoes): the shape check tries the two rotations of every triple too, on
 // the torso's and the left thigh's own three, either way round.
 TEST(RobustSwapCheck, ThreeLabelsRotatedAreUndone) {
-  const SkeletonModel model = figure();
-  const BodyModel body(model);
-  std::mt19937 rng(10);
-  const int frames = 40, markers = model.marker_count();
-  const std::vector<float> xyz = another_subject_take(model, frames, rng);
-  const PointFrames take{xyz.data(), frames, markers};
+  const AnotherSubject x(10);
   for (const auto& [a, b, c] : std::vector<std::tuple<int, int, int>>{{3, 4, 5}, {5, 4, 3}, {9, 10, 11}}) {
-    std::vector<std::int32_t> labels = identity_labels(frames, markers);
+    std::vector<std::int32_t> labels = x.right_labels();
     for (auto& l : labels) l = l == a ? b : (l == b ? c : (l == c ? a : l));
-    EXPECT_EQ(exchange_mirrored_labels(body, take, labels.data()), 1) << a << "->" << b << "->" << c;
-    EXPECT_EQ(labels, identity_labels(frames, markers)) << a << "->" << b << "->" << c;
+    EXPECT_EQ(exchange_mirrored_labels(x.body, x.take, labels.data()), 1) << a << "->" << b << "->" << c;
+    EXPECT_EQ(labels, x.right_labels()) << a << "->" << b << "->" << c;
   }
 }
 
 TEST(RobustChirality, FramesWithAMirroredPairAreRepairedOthersKept) {
-  const SkeletonModel model = figure();
-  const BodyModel body(model);
-  std::mt19937 rng(8);
-  const int frames = 40, markers = model.marker_count();
-  const std::vector<float> xyz = another_subject_take(model, frames, rng);
-  const PointFrames take{xyz.data(), frames, markers};
-  std::vector<std::int32_t> labels = identity_labels(frames, markers);
-  EXPECT_EQ(exchange_mirrored_frames(body, take, labels.data()), 0);
+  const AnotherSubject x(8);
+  std::vector<std::int32_t> labels = x.right_labels();
+  EXPECT_EQ(exchange_mirrored_frames(x.body, x.take, labels.data()), 0);
   // The symmetric pelvis mirrored in frames 10..19 and the two-marker arm in 25..29.
-  for (int f = 10; f < 20; ++f) std::swap(labels[static_cast<size_t>(f * markers)], labels[static_cast<size_t>(f * markers + 1)]);
+  for (int f = 10; f < 20; ++f) std::swap(labels[static_cast<size_t>(f * x.markers)], labels[static_cast<size_t>(f * x.markers + 1)]);
   for (int f = 25; f < 30; ++f)
-    std::swap(labels[static_cast<size_t>(f * markers + 15)], labels[static_cast<size_t>(f * markers + 16)]);
-  EXPECT_EQ(exchange_mirrored_frames(body, take, labels.data()), 15);
-  EXPECT_EQ(labels, identity_labels(frames, markers));
+    std::swap(labels[static_cast<size_t>(f * x.markers + 15)], labels[static_cast<size_t>(f * x.markers + 16)]);
+  EXPECT_EQ(exchange_mirrored_frames(x.body, x.take, labels.data()), 15);
+  EXPECT_EQ(labels, x.right_labels());
 }
 
 // Not a mirror, but the same take-level family: a marker the subject never
