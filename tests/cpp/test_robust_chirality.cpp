@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -15,26 +16,12 @@
 #include "mocaplabel/robust/body_model.hpp"
 #include "mocaplabel/robust/chirality_check.hpp"
 #include "mocaplabel/robust/swap_check.hpp"
+#include "test_robust_figure.hpp"
 
 namespace mocaplabel::robust {
 namespace {
 
-// Z up, 1.8 m; the pelvis p1/p2 mirror each other about x = 0.
-SkeletonModel figure() {
-  MarkerSet set("fig", {"pelvis", "torso", "head", "thigh_l", "thigh_r", "arm_l", "arm_r"}, {-1, 0, 1, 0, 0, 1, 1},
-                {"p1", "p2", "p3", "t1", "t2", "t3", "h1", "h2", "h3", "tl1", "tl2", "tl3", "tr1", "tr2", "tr3", "al1",
-                 "al2", "ar1", "ar2"},
-                {0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4, 4, 5, 5, 6, 6});
-  Positions rest(19, 3);
-  rest << 0.12, 0.08, 1.0, -0.12, 0.08, 1.0, 0.0, -0.1, 1.05,  // pelvis
-      0.0, 0.1, 1.35, 0.18, -0.02, 1.45, -0.18, -0.02, 1.45,     // torso
-      0.07, 0.05, 1.7, -0.07, 0.05, 1.7, 0.0, -0.02, 1.8,        // head
-      -0.1, 0.06, 0.8, -0.14, 0.0, 0.6, -0.1, -0.06, 0.45,       // thigh_l
-      0.1, 0.06, 0.8, 0.14, 0.0, 0.62, 0.1, -0.05, 0.42,         // thigh_r
-      -0.25, 0.0, 1.25, -0.28, 0.04, 1.0,                        // arm_l
-      0.25, 0.0, 1.25, 0.28, 0.04, 1.0;                          // arm_r
-  return SkeletonModel(set, rest);
-}
+using robust_test::figure;
 
 // frames x markers points, slot = marker: the other subject turned and moved
 // at random, with 2 mm of noise per coordinate.
@@ -69,63 +56,76 @@ void exchange(std::vector<std::int32_t>& labels, int a, int b) {
   for (auto& l : labels) l = l == a ? b : (l == b ? a : l);
 }
 
+// The figure as the template and a 40-frame take of the other subject, with
+// the labels that are right (slot = marker).
+struct AnotherSubject {
+  static constexpr int frames = 40;
+  SkeletonModel model = figure();
+  BodyModel body{model};
+  int markers = model.marker_count();
+  std::vector<float> xyz;
+  PointFrames take;
+
+  explicit AnotherSubject(unsigned seed) {
+    std::mt19937 rng(seed);
+    xyz = another_subject_take(model, frames, rng);
+    take = PointFrames{xyz.data(), frames, markers};
+  }
+  AnotherSubject(const AnotherSubject&) = delete;  // take points into xyz
+  AnotherSubject& operator=(const AnotherSubject&) = delete;
+  std::vector<std::int32_t> right_labels() const { return identity_labels(frames, markers); }
+};
+
 TEST(RobustChirality, RightLabelsAreKept) {
-  const SkeletonModel model = figure();
-  const BodyModel body(model);
-  std::mt19937 rng(5);
-  const int frames = 40, markers = model.marker_count();
-  const std::vector<float> xyz = another_subject_take(model, frames, rng);
-  const PointFrames take{xyz.data(), frames, markers};
-  std::vector<std::int32_t> labels = identity_labels(frames, markers);
-  EXPECT_EQ(exchange_by_chirality(body, take, labels.data()), 0);
-  EXPECT_EQ(labels, identity_labels(frames, markers));
+  const AnotherSubject x(5);
+  std::vector<std::int32_t> labels = x.right_labels();
+  EXPECT_EQ(exchange_by_chirality(x.body, x.take, labels.data()), 0);
+  EXPECT_EQ(labels, x.right_labels());
 }
 
 TEST(RobustChirality, MirroredSymmetricPelvisIsUndoneWhereDistancesCannot) {
-  const SkeletonModel model = figure();
-  const BodyModel body(model);
-  std::mt19937 rng(6);
-  const int frames = 40, markers = model.marker_count();
-  const std::vector<float> xyz = another_subject_take(model, frames, rng);
-  const PointFrames take{xyz.data(), frames, markers};
-  std::vector<std::int32_t> labels = identity_labels(frames, markers);
+  const AnotherSubject x(6);
+  std::vector<std::int32_t> labels = x.right_labels();
   exchange(labels, 0, 1);  // p1 <-> p2
   std::vector<std::int32_t> by_shape = labels;
-  EXPECT_EQ(exchange_mirrored_labels(body, take, by_shape.data()), 0);  // the shape is symmetric
-  EXPECT_EQ(exchange_by_chirality(body, take, labels.data()), 1);
-  EXPECT_EQ(labels, identity_labels(frames, markers));
+  EXPECT_EQ(exchange_mirrored_labels(x.body, x.take, by_shape.data()), 0);  // the shape is symmetric
+  EXPECT_EQ(exchange_by_chirality(x.body, x.take, labels.data()), 1);
+  EXPECT_EQ(labels, x.right_labels());
 }
 
 TEST(RobustChirality, TwoMarkerLimbAndThreeMarkerSegmentsAreUndone) {
-  const SkeletonModel model = figure();
-  const BodyModel body(model);
-  std::mt19937 rng(7);
-  const int frames = 40, markers = model.marker_count();
-  const std::vector<float> xyz = another_subject_take(model, frames, rng);
-  const PointFrames take{xyz.data(), frames, markers};
+  const AnotherSubject x(7);
   for (const auto& [a, b] : std::vector<std::pair<int, int>>{{15, 16}, {6, 7}, {9, 10}, {4, 5}}) {
-    std::vector<std::int32_t> labels = identity_labels(frames, markers);
+    std::vector<std::int32_t> labels = x.right_labels();
     exchange(labels, a, b);
-    EXPECT_EQ(exchange_by_chirality(body, take, labels.data()), 1) << a << "<->" << b;
-    EXPECT_EQ(labels, identity_labels(frames, markers)) << a << "<->" << b;
+    EXPECT_EQ(exchange_by_chirality(x.body, x.take, labels.data()), 1) << a << "<->" << b;
+    EXPECT_EQ(labels, x.right_labels()) << a << "<->" << b;
+  }
+}
+
+// Three markers of a segment labeled round (a rotation no exchange of two
+// undoes): the shape check tries the two rotations of every triple too, on
+// the torso's and the left thigh's own three, either way round.
+TEST(RobustSwapCheck, ThreeLabelsRotatedAreUndone) {
+  const AnotherSubject x(10);
+  for (const auto& [a, b, c] : std::vector<std::tuple<int, int, int>>{{3, 4, 5}, {5, 4, 3}, {9, 10, 11}}) {
+    std::vector<std::int32_t> labels = x.right_labels();
+    for (auto& l : labels) l = l == a ? b : (l == b ? c : (l == c ? a : l));
+    EXPECT_EQ(exchange_mirrored_labels(x.body, x.take, labels.data()), 1) << a << "->" << b << "->" << c;
+    EXPECT_EQ(labels, x.right_labels()) << a << "->" << b << "->" << c;
   }
 }
 
 TEST(RobustChirality, FramesWithAMirroredPairAreRepairedOthersKept) {
-  const SkeletonModel model = figure();
-  const BodyModel body(model);
-  std::mt19937 rng(8);
-  const int frames = 40, markers = model.marker_count();
-  const std::vector<float> xyz = another_subject_take(model, frames, rng);
-  const PointFrames take{xyz.data(), frames, markers};
-  std::vector<std::int32_t> labels = identity_labels(frames, markers);
-  EXPECT_EQ(exchange_mirrored_frames(body, take, labels.data()), 0);
+  const AnotherSubject x(8);
+  std::vector<std::int32_t> labels = x.right_labels();
+  EXPECT_EQ(exchange_mirrored_frames(x.body, x.take, labels.data()), 0);
   // The symmetric pelvis mirrored in frames 10..19 and the two-marker arm in 25..29.
-  for (int f = 10; f < 20; ++f) std::swap(labels[static_cast<size_t>(f * markers)], labels[static_cast<size_t>(f * markers + 1)]);
+  for (int f = 10; f < 20; ++f) std::swap(labels[static_cast<size_t>(f * x.markers)], labels[static_cast<size_t>(f * x.markers + 1)]);
   for (int f = 25; f < 30; ++f)
-    std::swap(labels[static_cast<size_t>(f * markers + 15)], labels[static_cast<size_t>(f * markers + 16)]);
-  EXPECT_EQ(exchange_mirrored_frames(body, take, labels.data()), 15);
-  EXPECT_EQ(labels, identity_labels(frames, markers));
+    std::swap(labels[static_cast<size_t>(f * x.markers + 15)], labels[static_cast<size_t>(f * x.markers + 16)]);
+  EXPECT_EQ(exchange_mirrored_frames(x.body, x.take, labels.data()), 15);
+  EXPECT_EQ(labels, x.right_labels());
 }
 
 // Not a mirror, but the same take-level family: a marker the subject never
