@@ -2,6 +2,9 @@
 // placed at random headings, places and sizes.
 #include <cmath>
 #include <random>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -59,6 +62,35 @@ TEST(RobustInitialisation, LabelsAnyHeadingPlaceAndSize) {
     ASSERT_EQ(res.assigned, 19) << "trial " << trial;
     for (int i = 0; i < 19; ++i) EXPECT_EQ(res.point_of_marker[perm[i]], i) << "trial " << trial;
     EXPECT_NEAR(res.scale, scale, 0.05 * scale);
+  }
+}
+
+TEST(RobustInitialisation, LabelsLimbsOfAnotherBuild) {
+  // The subject's right thigh is 40 % longer and left arm 30 % shorter than
+  // the template's (each scaled about its joint): a start that only scales
+  // the whole body leaves their far markers beyond the gate or on a neighbour.
+  const SkeletonModel model = figure();
+  const BodyModel body(model);
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  Eigen::MatrixX3d subject = model.rest();
+  const std::vector<std::pair<std::string, double>> limbs{{"thigh_r", 1.4}, {"arm_l", 0.7}};
+  for (const auto& [name, factor] : limbs) {
+    for (const auto& set : body.fit_sets()) {
+      if (model.marker_set().segment_names()[static_cast<size_t>(set.segment)] != name) continue;
+      ASSERT_GT(set.markers.size(), static_cast<size_t>(set.own)) << name << " has no joint marker";
+      const Eigen::RowVector3d pivot = model.rest().row(set.markers.back());
+      for (int i = 0; i < set.own; ++i) {
+        const int m = set.markers[static_cast<size_t>(i)];
+        subject.row(m) = pivot + factor * (model.rest().row(m) - pivot);
+      }
+    }
+  }
+  for (double deg : {0.0, 70.0, 200.0}) {
+    const Eigen::Matrix3d r = Eigen::AngleAxisd(deg * kPi / 180.0, up).toRotationMatrix();
+    const Eigen::MatrixX3d points = (subject * r.transpose()).rowwise() + Eigen::RowVector3d(1.0, 2.0, 0.0);
+    const InitResult res = initialise_frame(body, points, up, 0.05 * body.height());
+    for (int m = 0; m < 19; ++m)
+      EXPECT_EQ(res.point_of_marker[static_cast<size_t>(m)], m) << model.marker_set().marker_names()[static_cast<size_t>(m)] << " at " << deg;
   }
 }
 

@@ -13,6 +13,13 @@ namespace mocaplabel::robust {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+// Limb sizes tried relative to the parent segment's scale (the template's
+// first): adult segment proportions differ by up to about a third, so a limb
+// of another build is within 1.45 either way of the template's.
+const std::vector<double> kLimbScales{1.0, 1.0 / 1.2, 1.2, 1.0 / 1.45, 1.45};
+// The size prior at the largest factor, per marker, in gate^2: nearly one
+// marker left unmatched, so a size change must catch a point to pay off.
+constexpr double kSizePrior = 0.9;
 
 Eigen::MatrixXd squared_distances(const Eigen::MatrixX3d& a, const Eigen::MatrixX3d& b) {
   Eigen::MatrixXd d(a.rows(), b.rows());
@@ -86,8 +93,8 @@ const std::vector<Eigen::Matrix3d>& limb_rotations() {
 // parent) among the points not yet taken by its ancestors.
 class SegmentFitter {
  public:
-  SegmentFitter(const Eigen::MatrixX3d& rest, const Eigen::MatrixX3d& points, double gate, double scale)
-      : rest_(rest), points_(points), gate_(gate), scale_(scale), taken_(static_cast<size_t>(points.rows()), 0) {}
+  SegmentFitter(const Eigen::MatrixX3d& rest, const Eigen::MatrixX3d& points, double gate)
+      : rest_(rest), points_(points), gate_(gate), taken_(static_cast<size_t>(points.rows()), 0) {}
 
   // Summed truncated squared distance of the predicted markers to their nearest free points.
   double nearest_cost(const RigidTransform& pose, const std::vector<int>& own) const {
@@ -122,23 +129,24 @@ class SegmentFitter {
     return total;
   }
 
-  // A few rounds of assign + rigid refit (scale fixed), the pivot held as a
+  // A few rounds of assign + rigid refit (the pose's scale fixed), the pivot held as a
   // fixed correspondence.
   RigidTransform refine(RigidTransform pose, const std::vector<int>& own, int pivot_marker,
                         const Eigen::Vector3d* pivot, double* cost) const {
+    const double scale = pose.scale;
     std::vector<int> rows;
     for (int it = 0; it < 4; ++it) {
       assign(pose, own, 2.0 * gate_, rows);
       std::vector<Eigen::Vector3d> src, dst;
       for (size_t i = 0; i < own.size(); ++i)
-        if (rows[i] >= 0) src.push_back(scale_ * rest_.row(own[i]).transpose()), dst.push_back(points_.row(rows[i]).transpose());
-      if (pivot) src.push_back(scale_ * rest_.row(pivot_marker).transpose()), dst.push_back(*pivot);
+        if (rows[i] >= 0) src.push_back(scale * rest_.row(own[i]).transpose()), dst.push_back(points_.row(rows[i]).transpose());
+      if (pivot) src.push_back(scale * rest_.row(pivot_marker).transpose()), dst.push_back(*pivot);
       if (src.size() < 3) break;
       Eigen::MatrixX3d a(static_cast<Eigen::Index>(src.size()), 3), b(a.rows(), 3);
       for (size_t i = 0; i < src.size(); ++i) a.row(static_cast<Eigen::Index>(i)) = src[i], b.row(static_cast<Eigen::Index>(i)) = dst[i];
       // Scale fixed: the similarity fit would shrink a small set onto a wrong point.
       RigidTransform t = fit_trimmed(a, b, false, gate_, a.rows() - (pivot ? 1 : 0));
-      t.scale = scale_;
+      t.scale = scale;
       pose = t;
     }
     *cost = assign(pose, own, gate_, rows);
@@ -156,7 +164,7 @@ class SegmentFitter {
  private:
   const Eigen::MatrixX3d& rest_;
   const Eigen::MatrixX3d& points_;
-  double gate_, scale_;
+  double gate_;
   std::vector<char> taken_;
 };
 
@@ -168,7 +176,7 @@ Eigen::MatrixX3d fit_segments(const BodyModel& body, const RigidTransform& whole
   const auto& rest = body.rest();
   const auto& sets = body.fit_sets();
   const auto& set_of = body.fit_set_of_marker();
-  SegmentFitter fitter(rest, points, gate, whole.scale);
+  SegmentFitter fitter(rest, points, gate);
   std::vector<RigidTransform> pose(sets.size(), whole);
   std::vector<int> point_of(static_cast<size_t>(rest.rows()), -1);
   Eigen::MatrixX3d pred(rest.rows(), 3);
@@ -195,24 +203,40 @@ Eigen::MatrixX3d fit_segments(const BodyModel& body, const RigidTransform& whole
         const double angle = Eigen::AngleAxisd(relative).angle() / kPi;
         return 0.5 * g2 * angle * angle * static_cast<double>(own.size());
       };
-      std::vector<std::pair<double, size_t>> ranked;
+      // A limb of another build is longer or shorter than the template's:
+      // its own scale about the joint is tried within human proportions,
+      // with a prior like the turn's so the template's size wins a tie.
+      auto size_cost = [&](double k) {
+        const double x = std::log(k) / std::log(kLimbScales.back());
+        return kSizePrior * g2 * x * x * static_cast<double>(own.size());
+      };
+      struct Candidate {
+        double cost;
+        size_t rotation, size;
+        bool operator<(const Candidate& o) const { return cost < o.cost; }
+      };
+      std::vector<Candidate> ranked;
       const auto& rotations = limb_rotations();
-      for (size_t r = 0; r < rotations.size(); ++r) {
+      auto posed = [&](size_t r, size_t k) {
         RigidTransform t = parent;
         t.rotation = rotations[r] * parent.rotation;
+        t.scale = parent.scale * kLimbScales[k];
         t.translation = pivot - t.scale * (t.rotation * rest.row(pivot_marker).transpose());
-        ranked.push_back({fitter.nearest_cost(t, own) + turn_cost(rotations[r]), r});
-      }
-      const size_t keep = std::min<size_t>(3, ranked.size());
+        return t;
+      };
+      // One marker about a joint can reach any point in a shell once its
+      // length is free: only a limb with two or more markers gets a scale.
+      const size_t sizes = own.size() >= 2 ? kLimbScales.size() : 1;
+      for (size_t k = 0; k < sizes; ++k)
+        for (size_t r = 0; r < rotations.size(); ++r)
+          ranked.push_back({fitter.nearest_cost(posed(r, k), own) + turn_cost(rotations[r]) + size_cost(kLimbScales[k]), r, k});
+      const size_t keep = std::min<size_t>(4, ranked.size());
       std::partial_sort(ranked.begin(), ranked.begin() + static_cast<long>(keep), ranked.end());
       double best = std::numeric_limits<double>::infinity();
       for (size_t k = 0; k < keep; ++k) {
-        RigidTransform t = parent;
-        t.rotation = rotations[ranked[k].second] * parent.rotation;
-        t.translation = pivot - t.scale * (t.rotation * rest.row(pivot_marker).transpose());
         double c = 0.0;
-        t = fitter.refine(t, own, pivot_marker, &pivot, &c);
-        c += turn_cost(t.rotation * parent.rotation.transpose());
+        RigidTransform t = fitter.refine(posed(ranked[k].rotation, ranked[k].size), own, pivot_marker, &pivot, &c);
+        c += turn_cost(t.rotation * parent.rotation.transpose()) + size_cost(kLimbScales[ranked[k].size]);
         if (c < best) best = c, pose[f] = t;
       }
     }
