@@ -15,12 +15,19 @@ Eigen::Matrix3d random_rotation(std::mt19937& rng) {
   return q.normalized().toRotationMatrix();
 }
 
+// n points drawn uniformly from the cube [-1, 1]^3.
+Eigen::MatrixX3d random_points(std::mt19937& rng, int n) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::MatrixX3d points(n, 3);
+  for (int i = 0; i < n; ++i) points.row(i) << u(rng), u(rng), u(rng);
+  return points;
+}
+
 TEST(RobustRigidFit, RecoversRandomRotationAndTranslation) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int trial = 0; trial < 50; ++trial) {
-    Eigen::MatrixX3d src(6, 3);
-    for (int i = 0; i < 6; ++i) src.row(i) << u(rng), u(rng), u(rng);
+    const Eigen::MatrixX3d src = random_points(rng, 6);
     const Eigen::Matrix3d r = random_rotation(rng);
     const Eigen::Vector3d t(u(rng) * 5, u(rng) * 5, u(rng) * 5);
     Eigen::MatrixX3d dst = (src * r.transpose()).rowwise() + t.transpose();
@@ -33,9 +40,7 @@ TEST(RobustRigidFit, RecoversRandomRotationAndTranslation) {
 
 TEST(RobustRigidFit, RecoversScaleWhenAsked) {
   std::mt19937 rng(8);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Eigen::MatrixX3d src(5, 3);
-  for (int i = 0; i < 5; ++i) src.row(i) << u(rng), u(rng), u(rng);
+  const Eigen::MatrixX3d src = random_points(rng, 5);
   const Eigen::Matrix3d r = random_rotation(rng);
   Eigen::MatrixX3d dst = (1.3 * src * r.transpose()).rowwise() + Eigen::RowVector3d(0.1, 0.2, 0.3);
   const RigidTransform fit = fit_rigid(src, dst, {}, true);
@@ -67,9 +72,7 @@ TEST(RobustRigidFit, WeightsPickTheTrustedPoints) {
 // scaled, a clear one once two of its points are exchanged.
 TEST(RobustRigidFit, SimilarityResidualIgnoresPoseAndSizeNotAnExchange) {
   std::mt19937 rng(9);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Eigen::MatrixX3d shape(4, 3);
-  for (int i = 0; i < 4; ++i) shape.row(i) << u(rng), u(rng), u(rng);
+  const Eigen::MatrixX3d shape = random_points(rng, 4);
   const Eigen::Matrix3d r = random_rotation(rng);
   Eigen::MatrixX3d seen = (0.7 * shape * r.transpose()).rowwise() + Eigen::RowVector3d(2.0, -1.0, 0.5);
   EXPECT_LT(similarity_residual(shape, seen), 1e-18);
