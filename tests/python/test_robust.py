@@ -163,3 +163,29 @@ def test_finds_the_body_again_after_most_markers_were_gone(walk):
         after = score_of(lab, raw, slice(145, None))
         assert after.marker_accuracy >= 0.99, after.summary()
         assert score_of(lab, raw).wrong_labels == 0
+
+
+@pytest.mark.parametrize("ghost_frames", [(100, 108), (94, 114)], ids=["inside-gap", "around-gap"])
+def test_ghost_beside_a_hidden_marker_does_not_fill_its_gap(walk, ghost_frames):
+    # A pelvis marker is hidden for 8 frames while a ghost rides along 5 cm
+    # from it, off the plane of the pelvis markers, so its distances to them
+    # are nearly the marker's: nearer than the old fixed fill gate (0.05 x
+    # height, about 9 cm), far beyond what the rigid fit of the three visible
+    # pelvis markers misses.
+    # Either the ghost lives only inside the gap, or it was there before the
+    # marker went and stays after it comes back (two points at once).
+    names = walk.markerset.marker_names
+    marker, a, b = (names.index(n) for n in ("LPSI", "RPSI", "LASI"))
+    truth = walk.truth.copy()
+    truth[100:108, marker] = np.nan
+    lo, hi = ghost_frames
+    x = walk.truth[lo:hi]
+    normal = np.cross(x[:, a] - x[:, marker], x[:, b] - x[:, marker])
+    normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+    ghost = np.full((len(truth), 1, 3), np.nan, dtype=np.float32)
+    ghost[lo:hi, 0] = x[:, marker] + 0.05 * normal
+    raw = scenarios.make_raw(truth, np.random.default_rng(12), ghosts=ghost)
+    s = score_of(label(walk.model, raw), raw)
+    assert s.ghost_points == hi - lo
+    assert s.ghosts_labeled == 0, s.summary()
+    assert s.marker_accuracy == 1.0, s.summary()

@@ -35,17 +35,22 @@ void Tracker::stage_rigid_fill(size_t set_index) {
     worst = std::max(worst, (pose.apply(src.row(static_cast<Eigen::Index>(k)).transpose()) -
                              dst.row(static_cast<Eigen::Index>(k)).transpose()).norm());
   if (worst > fill_gate_) return;
+  // The gate follows how well the fit predicts: a hidden marker must fit the
+  // segment's shape as closely as verify_segment asks of its visible labels,
+  // widened by what the visible mates miss (fill_gate is the bound).
+  const double gate = std::min(fill_gate_, std::max(1.5 * length_tol_, 5.0 * worst));
   edges_.clear();
   std::vector<int> rows;
-  const double g2 = fill_gate_ * fill_gate_;
+  const double g2 = gate * gate;
   for (int i : missing) {
     const int m = set.markers[static_cast<size_t>(i)];
     predicted_[m] = pose.apply(set.shape.row(i).transpose());
     estimate_[m] = predicted_[m];
     estimated_[m] = 1;
+    fill_gate_of_[static_cast<size_t>(m)] = gate;
     rows.push_back(m);
     for (Index p = 0; p < frame_.size(); ++p) {
-      if (marker_of_point_[static_cast<size_t>(p)] >= 0) continue;
+      if (marker_of_point_[static_cast<size_t>(p)] >= 0 || coexisted(m, p)) continue;
       const double d2 = (frame_.xyz.row(p).transpose() - predicted_[m]).squaredNorm() / g2;
       if (d2 < 1.0) edges_.push_back({m, static_cast<int>(p), d2});
     }
@@ -217,6 +222,10 @@ void Tracker::stage_structure(size_t set_index) {
       const Eigen::Vector3d heading = st.has_vel ? Eigen::Vector3d(st.pos + st.vel * static_cast<double>(hidden)) : st.pos;
       q.known[i].push_back({heading, 0.0, track_gate_ * (1.0 + 0.5 * static_cast<double>(hidden))});
     }
+    // The segment's rigid fit predicted it this frame and found nothing
+    // there: a find from distances must still be near that prediction.
+    if (estimated_[static_cast<size_t>(missing[i])])
+      q.known[i].push_back({predicted_[static_cast<size_t>(missing[i])], 0.0, fill_gate_of_[static_cast<size_t>(missing[i])]});
     anchored = anchored || !q.known[i].empty();
     q.need[i] = std::min<int>(2, static_cast<int>(nbs[static_cast<size_t>(missing[i])].size()));
   }
@@ -227,7 +236,7 @@ void Tracker::stage_structure(size_t set_index) {
   if (q.free_points.empty()) return;
   const auto found = search_structure(q, frame_.xyz);
   for (size_t i = 0; i < k; ++i) {
-    if (found.point[i] < 0) continue;
+    if (found.point[i] < 0 || coexisted(missing[i], found.point[i])) continue;
     point_of_marker_[static_cast<size_t>(missing[i])] = found.point[i];
     marker_of_point_[static_cast<size_t>(found.point[i])] = missing[i];
     conf_[static_cast<size_t>(missing[i])] = static_cast<float>(0.6 * found.quality[i]);

@@ -18,6 +18,7 @@
 
 #include "mocaplabel/core/point_frames.hpp"
 #include "mocaplabel/robust/body_model.hpp"
+#include "mocaplabel/robust/fragment_runs.hpp"
 #include "mocaplabel/robust/frame_points.hpp"
 #include "mocaplabel/robust/robust_params.hpp"
 
@@ -84,6 +85,9 @@ class Tracker {
   // last params.confirm_frames frames.
   void confirm_runs(Index t, const SweepOutput& out);
   int linked_marker(Index row) const;
+  // Whether point `row`'s fragment was already another point in the frame
+  // where hidden `marker` was last seen (two points at once: not the marker).
+  bool coexisted(int marker, Index row) const;
 
   const BodyModel& body_;
   const BodyModel& templ_;
@@ -101,6 +105,7 @@ class Tracker {
   std::vector<float> conf_;           // per marker, this frame
   std::vector<Eigen::Vector3d> estimate_;  // per marker: where it is thought to be
   std::vector<char> estimated_;
+  std::vector<double> fill_gate_of_;  // per marker: gate of this frame's rigid-fit prediction (if estimated_)
   std::vector<char> tracked_;
   std::vector<char> by_structure_;  // labeled this frame by structure search or re-initialisation
   struct Run {
@@ -123,6 +128,8 @@ class Tracker {
   std::vector<int> uf_;
   std::vector<int> comp_of_root_;
   std::vector<std::vector<int>> comp_edges_;
+  FragmentRuns runs_of_fragments_;  // this sweep direction's unbroken runs of each fragment
+  int dir_ = 1;                     // direction of the sweep
   std::vector<std::int32_t> here_;  // fragments present this frame, sorted
   int reinits_ = 0;
   Index t_ = 0;  // frame being labeled
