@@ -8,6 +8,7 @@
 #include "mocaplabel/core/errors.hpp"
 #include "mocaplabel/robust/body_model.hpp"
 #include "mocaplabel/robust/chirality_check.hpp"
+#include "mocaplabel/robust/fragment_overlap.hpp"
 #include "mocaplabel/robust/fragment_vote.hpp"
 #include "mocaplabel/robust/frame_points.hpp"
 #include "mocaplabel/robust/initialisation.hpp"
@@ -158,8 +159,12 @@ Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const
                  conf2.data());
   }
   if (params.mirror_check) exchange_mirrored_frames(body, take, out.labels.data());
-  if (params.fragment_vote && fragments)
+  if (params.fragment_vote && fragments) {
+    // Before the vote, so that a marker's own trajectory, freed of a ghost
+    // that claimed the label beside it, takes the label on its whole length.
+    drop_coexisting_claims(take, fragments, out.labels.data(), out.confidence.data());
     vote_fragments(take.frames, take.points, n_markers, fragments, out.labels.data(), out.confidence.data());
+  }
 
   for (size_t c = 0; c < cells; ++c)
     if (out.labels[c] >= 0 && out.confidence[c] < params.min_confidence) out.labels[c] = -1, out.confidence[c] = 0.0f;

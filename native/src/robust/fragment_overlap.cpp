@@ -1,0 +1,100 @@
+#include "mocaplabel/robust/fragment_overlap.hpp"
+
+#include <algorithm>
+#include <tuple>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+namespace mocaplabel::robust {
+namespace {
+
+// Summed confidence of each label a fragment carries.
+struct Claims {
+  std::vector<std::pair<std::int32_t, double>> support;
+
+  double of(std::int32_t label) const {
+    for (const auto& [l, s] : support)
+      if (l == label) return s;
+    return 0.0;
+  }
+  void add(std::int32_t label, double conf) {
+    for (auto& [l, s] : support)
+      if (l == label) {
+        s += conf;
+        return;
+      }
+    support.push_back({label, conf});
+  }
+};
+
+}  // namespace
+
+int drop_coexisting_claims(const PointFrames& take, const std::int32_t* fragments, std::int32_t* labels,
+                           float* confidence) {
+  const Index cells = take.frames * take.points;
+  std::int32_t max_id = -1;
+  for (Index c = 0; c < cells; ++c) max_id = std::max(max_id, fragments[c]);
+  if (max_id < 0) return 0;
+  // Dense index per fragment id: a flat table when ids fit in one int per
+  // cell (column numbers, make_raw's 0..n-1), a hash map otherwise.
+  const bool flat = static_cast<Index>(max_id) <= cells;
+  std::vector<std::int32_t> table(flat ? static_cast<size_t>(max_id) + 1 : 0, -1);
+  std::unordered_map<std::int32_t, std::int32_t> index;
+  std::vector<Claims> claims;
+  auto dense = [&](std::int32_t id) -> std::int32_t {
+    std::int32_t& k = flat ? table[static_cast<size_t>(id)] : index.emplace(id, -1).first->second;
+    if (k < 0) {
+      k = static_cast<std::int32_t>(claims.size());
+      claims.emplace_back();
+    }
+    return k;
+  };
+  for (Index c = 0; c < cells; ++c) {
+    if (fragments[c] < 0) continue;
+    Claims& cl = claims[static_cast<size_t>(dense(fragments[c]))];
+    if (labels[c] >= 0) cl.add(labels[c], confidence[c]);
+  }
+
+  // Per frame: (label, fragment) for every present point whose fragment
+  // claims the label and that is not labeled otherwise here; two fragments
+  // under one label in one frame are a conflict.
+  std::vector<std::pair<std::int32_t, std::int32_t>> here;
+  std::vector<std::tuple<std::int32_t, std::int32_t, std::int32_t>> conflicts;  // (label, fragment, fragment)
+  for (Index f = 0; f < take.frames; ++f) {
+    here.clear();
+    for (Index s = 0; s < take.points; ++s) {
+      const Index c = f * take.points + s;
+      if (fragments[c] < 0 || !take.present(f, s)) continue;
+      const std::int32_t g = dense(fragments[c]);
+      for (const auto& [l, sup] : claims[static_cast<size_t>(g)].support)
+        if (labels[c] < 0 || labels[c] == l) here.push_back({l, g});
+    }
+    if (here.size() < 2) continue;
+    std::sort(here.begin(), here.end());
+    for (size_t i = 0; i + 1 < here.size(); ++i)
+      for (size_t j = i + 1; j < here.size() && here[j].first == here[i].first; ++j)
+        if (here[j].second != here[i].second) conflicts.emplace_back(here[i].first, here[i].second, here[j].second);
+  }
+  if (conflicts.empty()) return 0;
+  std::sort(conflicts.begin(), conflicts.end());
+  conflicts.erase(std::unique(conflicts.begin(), conflicts.end()), conflicts.end());
+
+  // The weaker claim of each conflict is dropped (decided on the supports
+  // before any drop, so the order of conflicts does not matter).
+  std::vector<std::pair<std::int32_t, std::int32_t>> lost;  // (fragment, label)
+  for (const auto& [l, a, b] : conflicts) {
+    const double sa = claims[static_cast<size_t>(a)].of(l), sb = claims[static_cast<size_t>(b)].of(l);
+    lost.push_back({sa < sb ? a : b, l});
+  }
+  std::sort(lost.begin(), lost.end());
+  lost.erase(std::unique(lost.begin(), lost.end()), lost.end());
+  for (Index c = 0; c < cells; ++c) {
+    if (fragments[c] < 0 || labels[c] < 0) continue;
+    const std::pair<std::int32_t, std::int32_t> key{dense(fragments[c]), labels[c]};
+    if (std::binary_search(lost.begin(), lost.end(), key)) labels[c] = -1, confidence[c] = 0.0f;
+  }
+  return static_cast<int>(lost.size());
+}
+
+}  // namespace mocaplabel::robust
