@@ -64,5 +64,27 @@ TEST(RobustFragmentOverlap, LabelTakenOverAfterTheOtherEndedIsKept) {
   EXPECT_EQ(labels, before);
 }
 
+TEST(RobustFragmentOverlap, MainLabelBeatsAnotherFragmentsMinority) {
+  // Fragment 1 (slot 0, frames 0-29) is mostly marker 0 but carries 1 in
+  // frames 20-29 (an exchange for a while); fragment 2 (slot 1, frames 22-29)
+  // is marker 1, labeled in 22-25 only. Fragment 1 has more support for 1,
+  // but 1 is only its minority label: it loses it, fragment 2 keeps it.
+  TwoSlots t(30);
+  std::vector<std::int32_t> frag(60, -1), labels(60, -1);
+  std::vector<float> conf(60, 1.0f);
+  for (Index f = 0; f < 30; ++f) {
+    frag[static_cast<size_t>(2 * f)] = 1;
+    labels[static_cast<size_t>(2 * f)] = f < 20 ? 0 : 1;
+    if (f < 22) t.xyz[static_cast<size_t>((2 * f + 1) * 3)] = std::nanf("");
+    else frag[static_cast<size_t>(2 * f + 1)] = 2;
+    if (f >= 22 && f < 26) labels[static_cast<size_t>(2 * f + 1)] = 1;
+  }
+  EXPECT_EQ(drop_coexisting_claims(t.take, frag.data(), labels.data(), conf.data()), 1);
+  for (Index f = 0; f < 30; ++f) {
+    EXPECT_EQ(labels[static_cast<size_t>(2 * f)], f < 20 ? 0 : -1) << f;
+    EXPECT_EQ(labels[static_cast<size_t>(2 * f + 1)], f >= 22 && f < 26 ? 1 : -1) << f;
+  }
+}
+
 }  // namespace
 }  // namespace mocaplabel::robust

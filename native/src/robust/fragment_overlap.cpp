@@ -18,6 +18,14 @@ struct Claims {
       if (l == label) return s;
     return 0.0;
   }
+  // Whether `label` is the fragment's best-supported label.
+  bool main(std::int32_t label) const {
+    double best = -1.0;
+    std::int32_t which = -1;
+    for (const auto& [l, s] : support)
+      if (s > best) best = s, which = l;
+    return which == label;
+  }
   void add(std::int32_t label, double conf) {
     for (auto& [l, s] : support)
       if (l == label) {
@@ -80,12 +88,17 @@ int drop_coexisting_claims(const PointFrames& take, const std::int32_t* fragment
   std::sort(conflicts.begin(), conflicts.end());
   conflicts.erase(std::unique(conflicts.begin(), conflicts.end()), conflicts.end());
 
-  // The weaker claim of each conflict is dropped (decided on the supports
-  // before any drop, so the order of conflicts does not matter).
+  // The weaker claim of each conflict is dropped: a fragment's main label
+  // beats another's minority label (part of a swap, or an exchange for a
+  // while), else the summed confidence decides. Decided on the claims before
+  // any drop, so the order of conflicts does not matter.
   std::vector<std::pair<std::int32_t, std::int32_t>> lost;  // (fragment, label)
   for (const auto& [l, a, b] : conflicts) {
-    const double sa = claims[static_cast<size_t>(a)].of(l), sb = claims[static_cast<size_t>(b)].of(l);
-    lost.push_back({sa < sb ? a : b, l});
+    const Claims& ca = claims[static_cast<size_t>(a)];
+    const Claims& cb = claims[static_cast<size_t>(b)];
+    const bool main_a = ca.main(l), main_b = cb.main(l);
+    const bool a_loses = main_a != main_b ? main_b : ca.of(l) < cb.of(l);
+    lost.push_back({a_loses ? a : b, l});
   }
   std::sort(lost.begin(), lost.end());
   lost.erase(std::unique(lost.begin(), lost.end()), lost.end());

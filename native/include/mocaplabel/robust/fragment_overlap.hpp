@@ -1,9 +1,12 @@
 // Two fragments (trajectories) seen in the same frame are two points, so at
 // most one of them is a given marker. Where two fragments both claim one
 // label and are seen together in a frame (each labeled with it or unlabeled
-// there), the one with less support for it over the take loses that label
-// everywhere: a ghost that filled a hidden marker's gap and went on after the
-// marker came back loses to the marker's own trajectory.
+// there), the weaker claim loses that label everywhere: a fragment's main
+// (best-supported) label beats another's minority label, else the summed
+// confidence decides. A ghost that filled a hidden marker's gap and went on
+// after the marker came back loses to the marker's own trajectory; a
+// marker's short trajectory keeps its label against a long one that carried
+// it for a while by an exchange.
 #pragma once
 
 #include <cstdint>
