@@ -17,8 +17,9 @@ void define_robust(py::module_& m) {
       .def_readwrite("track_gate", &RobustParams::track_gate,
                      "Gate around the constant-velocity prediction, fraction of body height (default 0.06).")
       .def_readwrite("fill_gate", &RobustParams::fill_gate,
-                     "Gate around a hidden marker predicted from its segment's visible mates, and the residual "
-                     "scale of initialisation; fraction of body height (default 0.05).")
+                     "Upper bound of the gate around a hidden marker predicted from its segment's visible mates "
+                     "(the gate follows the fit: 1.5 x length_tolerance or 5 x the mates' worst residual), and "
+                     "the residual scale of initialisation; fraction of body height (default 0.05).")
       .def_readwrite("length_tolerance", &RobustParams::length_tolerance,
                      "Tolerance on marker-to-marker distances when re-finding a segment, fraction of body "
                      "height (default 0.012) ...")
@@ -40,7 +41,8 @@ void define_robust(py::module_& m) {
                      "Undo exchanges of two markers of a segment that mirror it, from the signs of the tetrahedra "
                      "it spans with the markers around it in the template (default True).")
       .def_readwrite("fragment_vote", &RobustParams::fragment_vote,
-                     "Give each fragment the label most of its length carries (default True).")
+                     "Give each fragment the label most of its length carries, after dropping the weaker of two "
+                     "claims to one label by fragments seen in the same frame (default True).")
       .def_readwrite("min_confidence", &RobustParams::min_confidence,
                      "Drop labels whose confidence is below this (default 0.0).")
       .def("__repr__", [](const RobustParams& p) {

@@ -97,7 +97,7 @@ class RobustParams:
     def __init__(self) -> None: ...
     keep_positions: bool     # keep (frames, markers, 3) positions (default False)
     track_gate: float        # bound of the per-track gate around the prediction (0.06)
-    fill_gate: float         # gate around a rigid-fit prediction; init residual scale (0.05)
+    fill_gate: float         # upper bound of the gate around a rigid-fit prediction; init residual scale (0.05)
     length_tolerance: float  # tolerance on marker-to-marker distances (0.012) ...
     length_slack: float      # ... plus this share of the distance, x3 across a joint (0.08)
     confirm_frames: int      # frames a structure-only find must last (10)
@@ -106,7 +106,7 @@ class RobustParams:
     backward_pass: bool      # second sweep the other way, merged (True)
     refine_geometry: bool    # measure the subject's geometry between sweeps (True)
     mirror_check: bool       # undo exchanges that mirror a segment, by the template's signs (True)
-    fragment_vote: bool      # one label per fragment unless it swapped (True)
+    fragment_vote: bool      # drop coexisting claims, then one label per fragment unless it swapped (True)
     min_confidence: float    # drop labels below this confidence (0.0)
 
 def robust_label(model: SkeletonModel, points: npt.ArrayLike, fragments: Optional[npt.ArrayLike],

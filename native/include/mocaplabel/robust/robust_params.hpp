@@ -13,8 +13,10 @@ struct RobustParams {
   // as a fraction of body height (0.06 of 1.75 m = 10.5 cm: a running foot's
   // change of velocity between 60 Hz frames stays well inside it).
   double track_gate = 0.06;
-  // Gate around a hidden marker's position predicted from its segment's
-  // visible mates (rigid fit), as a fraction of body height.
+  // Upper bound of the gate around a hidden marker's position predicted from
+  // its segment's visible mates (rigid fit), as a fraction of body height;
+  // the gate itself follows the fit (1.5 x length_tolerance, or 5 x the
+  // worst residual of the visible mates).
   double fill_gate = 0.05;
   // Tolerance on a segment's marker-to-marker distances when a whole segment
   // is re-found from its structure, as a fraction of body height ...
@@ -40,7 +42,9 @@ struct RobustParams {
   // the tetrahedra it spans with the markers around it, from the template),
   // where the template's distances cannot decide (another subject).
   bool mirror_check = true;
-  // Give each fragment (trajectory id) the label most of its length carries.
+  // Give each fragment (trajectory id) the label most of its length carries,
+  // after dropping the weaker of two claims to one label by fragments seen
+  // in the same frame (drop_coexisting_claims).
   bool fragment_vote = true;
   // Labels with a confidence below this are dropped (-1).
   double min_confidence = 0.0;
