@@ -21,8 +21,11 @@ Each scenario runs with two templates (column "template"):
               labeling one frame or a previous labeled trial of the same session would give);
               markers that frame lacks are placed from the static trial, fitted rigidly onto it
 
-so the table tells what the labeling convention costs (a static trial whose labels name a pair
-the other way round from the take's) from what the labeler costs. "som*" is the SOM given a
+so the table tells what the labeling convention costs from what the labeler costs. A take whose
+lab labels name a pair of one segment the other way round from the same subject's static trial
+(label_convention: by the distances to markers that stay at a fixed distance over the take, e.g.
+the elbow for a wrist pair) is said so, with the distances, and scored in the static trial's
+naming; its static-template rows also print the score against the labels as recorded. "som*" is the SOM given a
 perfect start: its model is the take's own first frame (the true positions), which the paper's
 method needs and the static trials cannot give (it starts in the model's pose). Printed per take, scenario
 and method: the share of visible marker samples labeled right, the share of frames with every
@@ -58,6 +61,8 @@ import numpy as np
 from mocaplabel import labeling, scenarios, scoring
 from mocaplabel.markerset import load_markerset
 from mocaplabel.template import model_from_capture
+
+import label_convention
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 DEFAULT_DATA = ROOT.parent / "shared" / "data"
@@ -200,8 +205,11 @@ def confusions(labels, raw, names, top=4):
     return ", ".join(f"{name(t)}->{name(l)} {n}" for (t, l), n in pairs.most_common(top))
 
 
-def run_one(row, name, kind, method, model, markerset, perturbed, truth, raw, present, arm, capture, names):
-    """Labels one scenario's raw take with one method and template, prints its row."""
+def run_one(row, name, kind, method, model, markerset, perturbed, truth, raw, present, arm, capture, names,
+            recorded=None):
+    """Labels one scenario's raw take with one method and template, prints its row; ``recorded``
+    (marker index map, or None) turns the reference back into the take's labels as recorded, whose
+    score is printed under the row."""
     start = time.perf_counter()
     try:
         use = first_frame_model(markerset, perturbed, truth, model) if method == "som*" else model
@@ -218,6 +226,11 @@ def run_one(row, name, kind, method, model, markerset, perturbed, truth, raw, pr
           f"{segment_right(lab.labels, raw, markerset):>14.4f}{ghost:>15}{after:>13}{seconds:>9.2f}")
     if method == "robust" and s.marker_correct < s.marker_points:
         print(f"{'':<48}most confused: {confusions(lab.labels, raw, names)}")
+    if recorded is not None:
+        as_recorded = np.where(raw.truth_labels >= 0, recorded[np.maximum(raw.truth_labels, 0)], -1)
+        r = scoring.score(lab.labels, as_recorded, present, len(names))
+        print(f"{'':<48}against the labels as recorded: {r.marker_accuracy:.4f} markers, "
+              f"{r.frame_accuracy:.4f} frames")
 
 
 def synthetic_everything(names_width=48):
@@ -241,11 +254,15 @@ def synthetic_everything(names_width=48):
         print(f"{'':<{names_width}}most confused: {confusions(lab.labels, raw, names)}")
 
 
-def run_take(row, capture, markerset, templates, scenario_names, kinds, methods, arm_segments=ARM_SEGMENTS):
+def run_take(row, capture, markerset, templates, scenario_names, kinds, methods, arm_segments=ARM_SEGMENTS,
+             renamed=None):
     """Every scenario of one take with the templates asked for (templates: "same", "other", "own";
-    "other" only where the take has another subject's static trial)."""
+    "other" only where the take has another subject's static trial); ``renamed``: the marker index
+    map that puts the take's labels into its static trial's naming (see reference_naming)."""
     names = list(markerset.marker_names)
     truth = scenarios.truth_from_capture(capture, markerset)
+    if renamed is not None:
+        truth = truth[:, renamed]
     for k, name in enumerate(scenario_names):
         rng = np.random.default_rng(SEED + k)
         perturbed, ghosts, arm = make_scenario(name, truth, capture, markerset, rng, arm_segments)
@@ -260,9 +277,24 @@ def run_take(row, capture, markerset, templates, scenario_names, kinds, methods,
             for method in methods:
                 if kind == "own" and method == "som*" and runs[0][0] == "static":
                     continue  # som* starts from the take's frame anyway: once per scenario
+                # the own template carries the renamed labels: its runs say nothing of the recorded ones
                 run_one(row, name, kind, method, model, markerset, perturbed, truth, raw, present, arm,
-                        capture, names)
+                        capture, names, renamed if kind != "own" else None)
         sys.stdout.flush()
+
+
+def reference_naming(row, truth, static, static_name, markerset):
+    """The marker index map that renames the take's labels into its static trial's naming, or
+    None when they agree: pairs the lab named the other way round in the take than in the same
+    subject's static trial (label_convention) are printed with their evidence and scored in the
+    static's naming; each row then also prints its score against the labels as recorded."""
+    pairs = label_convention.named_other_way(truth, static.rest, markerset)
+    if not pairs:
+        return None
+    names = list(markerset.marker_names)
+    print(label_convention.describe(pairs, names, row, static_name))
+    print(f"  -> {row} is scored in {static_name}'s naming; 'against the labels as recorded' gives the other")
+    return label_convention.renaming(pairs, len(names))
 
 
 def opensim_takes(folder, scenario_names, kinds, methods):
@@ -273,8 +305,11 @@ def opensim_takes(folder, scenario_names, kinds, methods):
         truth = scenarios.truth_from_capture(capture, markerset)
         templates = {"same": model_from_capture(markerset, read(folder / same)),
                      "other": model_from_capture(markerset, read(folder / other))}
+        renamed = reference_naming(motion[:-4], truth, templates["same"], same, markerset)
+        if renamed is not None:
+            truth = truth[:, renamed]
         templates["own"] = own_labels_model(markerset, truth, templates["same"])
-        run_take(motion[:-4], capture, markerset, templates, scenario_names, kinds, methods)
+        run_take(motion[:-4], capture, markerset, templates, scenario_names, kinds, methods, renamed=renamed)
 
 
 def trimmed(capture, markerset):
@@ -298,16 +333,19 @@ def c3d_takes(folder, scenario_names, kinds, methods):
         markerset = load_markerset(str(MARKERSETS / set_file))
         capture = trimmed(read(folder / motion, names), markerset)
         truth = scenarios.truth_from_capture(capture, markerset)
-        templates = {}
+        templates, renamed = {}, None
         if static is not None:
             templates["same"] = model_from_capture(markerset, read(folder / static, names))
+            renamed = reference_naming(row, truth, templates["same"], static, markerset)
+            if renamed is not None:
+                truth = truth[:, renamed]
         templates["own"] = own_labels_model(markerset, truth, templates.get("same"))
         if other is not None:
             other_truth = scenarios.truth_from_capture(trimmed(read(folder / other, names), markerset), markerset)
             templates["other"] = own_labels_model(markerset, other_truth, None)
             templates["other_kind"] = "take"
         wanted = [s for s in scenario_names if (s != "other" or other) and (only is None or s in only)]
-        run_take(row, capture, markerset, templates, wanted, kinds, methods, arm_segments)
+        run_take(row, capture, markerset, templates, wanted, kinds, methods, arm_segments, renamed)
 
 
 def main(argv=None) -> int:
