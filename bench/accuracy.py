@@ -27,7 +27,9 @@ lab labels name a pair of one segment the other way round from the same subject'
 the elbow for a wrist pair) is said so, with the distances, and scored in the static trial's
 naming; its static-template rows also print the score against the labels as recorded. "som*" is the SOM given a
 perfect start: its model is the take's own first frame (the true positions), which the paper's
-method needs and the static trials cannot give (it starts in the model's pose). Printed per take, scenario
+method needs and the static trials cannot give (it starts in the model's pose). Every scenario runs --seeds draws (default
+5: gaps, ghosts, noise and the shuffle drawn anew each time; draw 0 is the bench's historical one)
+and each row prints the worst draw, since one lucky draw says little. Printed per take, scenario
 and method: the share of visible marker samples labeled right, the share of frames with every
 label right, the share of marker samples labeled with a marker of the right segment ("segment
 right": tells exchanges inside a segment from worse errors), the share of ghost points that took a
@@ -205,56 +207,83 @@ def confusions(labels, raw, names, top=4):
     return ", ".join(f"{name(t)}->{name(l)} {n}" for (t, l), n in pairs.most_common(top))
 
 
-def run_one(row, name, kind, method, model, markerset, perturbed, truth, raw, present, arm, capture, names,
-            recorded=None):
-    """Labels one scenario's raw take with one method and template, prints its row; ``recorded``
-    (marker index map, or None) turns the reference back into the take's labels as recorded, whose
-    score is printed under the row."""
+def label_and_score(kind, method, model, markerset, perturbed, truth, raw, present, arm, capture, names,
+                    recorded=None):
+    """Labels one scenario's raw take with one method and template; its scores as a dict (None for a
+    method not built into this module). ``recorded`` (marker index map, or None) turns the
+    reference back into the take's labels as recorded, for the score against those."""
     start = time.perf_counter()
     try:
         use = first_frame_model(markerset, perturbed, truth, model) if method == "som*" else model
         lab = labeling.label_points(use, raw.points, method=method.rstrip("*"), fragments=raw.fragments,
                                     up_axis=capture.up_axis)
-    except (AttributeError, NotImplementedError) as e:  # a method not built into this module
-        print(f"{row:<22}{name:<9}{kind:<9}{method:<8}  n/a ({e})")
-        return
+    except (AttributeError, NotImplementedError):  # a method not built into this module
+        return None
     seconds = time.perf_counter() - start
     s = scoring.score(lab.labels, raw.truth_labels, present, len(names))
-    ghost = f"{s.ghost_labeled_share:.4f}" if s.ghost_points else "-"
-    after = f"{arm_after(lab.labels, raw, *arm):.4f}" if arm else "-"
-    print(f"{row:<22}{name:<9}{kind:<9}{method:<8}{s.marker_accuracy:>14.4f}{s.frame_accuracy:>13.4f}"
-          f"{segment_right(lab.labels, raw, markerset):>14.4f}{ghost:>15}{after:>13}{seconds:>9.2f}")
-    if method == "robust" and s.marker_correct < s.marker_points:
-        print(f"{'':<48}most confused: {confusions(lab.labels, raw, names)}")
+    present_wrong = present & (lab.labels != raw.truth_labels)
+    result = {"markers": s.marker_accuracy, "frames": s.frame_accuracy,
+              "segment": segment_right(lab.labels, raw, markerset),
+              "ghosts": s.ghost_labeled_share if s.ghost_points else None,
+              "arm": arm_after(lab.labels, raw, *arm) if arm else None, "seconds": seconds,
+              "confused": collections.Counter(zip(raw.truth_labels[present_wrong].tolist(),
+                                                  lab.labels[present_wrong].tolist()))}
     if recorded is not None:
         as_recorded = np.where(raw.truth_labels >= 0, recorded[np.maximum(raw.truth_labels, 0)], -1)
         r = scoring.score(lab.labels, as_recorded, present, len(names))
-        print(f"{'':<48}against the labels as recorded: {r.marker_accuracy:.4f} markers, "
-              f"{r.frame_accuracy:.4f} frames")
+        result["recorded"] = (r.marker_accuracy, r.frame_accuracy)
+    return result
 
 
-def synthetic_everything(names_width=48):
-    """The robust labeler on the synthetic figure with every perturbation at once."""
+def print_row(row, name, kind, method, results, names):
+    """One table row over the seeds: the worst seed's shares (lowest right, highest ghosts
+    labeled), the mean share of markers right and the mean seconds; then the confusions summed
+    over the seeds and, for a renamed take, the worst score against the labels as recorded."""
+    if not results or results[0] is None:
+        print(f"{row:<22}{name:<9}{kind:<9}{method:<8}  n/a (not built into this module)")
+        return
+    worst = lambda key: min(r[key] for r in results)
+    ghosts = [r["ghosts"] for r in results if r["ghosts"] is not None]
+    arms = [r["arm"] for r in results if r["arm"] is not None]
+    ghost = f"{max(ghosts):.4f}" if ghosts else "-"
+    after = f"{min(arms):.4f}" if arms else "-"
+    mean = float(np.mean([r["markers"] for r in results]))
+    seconds = float(np.mean([r["seconds"] for r in results]))
+    print(f"{row:<22}{name:<9}{kind:<9}{method:<8}{worst('markers'):>14.4f}{mean:>9.4f}{worst('frames'):>13.4f}"
+          f"{worst('segment'):>14.4f}{ghost:>15}{after:>13}{seconds:>9.2f}")
+    confused = sum((r["confused"] for r in results), collections.Counter())
+    if method == "robust" and confused:
+        name_of = lambda i: names[i] if i >= 0 else "-"
+        top = ", ".join(f"{name_of(t)}->{name_of(l)} {n}" for (t, l), n in confused.most_common(4))
+        print(f"{'':<48}most confused: {top}")
+    if "recorded" in results[0]:
+        markers, frames = min(r["recorded"] for r in results)
+        print(f"{'':<48}against the labels as recorded: {markers:.4f} markers, {frames:.4f} frames")
+
+
+def synthetic_everything(seeds):
+    """The robust labeler on the synthetic figure with every perturbation at once (at most three
+    draws: each is a 5-minute take with thousands of gaps and ghosts)."""
     from mocaplabel import synthetic
 
-    rng = np.random.default_rng(SEED)
     take = synthetic.make_take("full", frames=36000, rate=120.0, seed=4)
-    truth = scenarios.random_gaps(scenarios.add_noise(take.truth, 0.002, rng), 0.05, 1, 10, rng=rng)
-    raw = scenarios.make_raw(truth, rng, ghosts=scenarios.make_ghosts(truth, 3.0, rng))
-    start = time.perf_counter()
-    lab = labeling.label_points(take.model, raw.points, fragments=raw.fragments, up_axis="Z")
-    seconds = time.perf_counter() - start
-    present = np.isfinite(raw.points).all(axis=2)
     names = list(take.markerset.marker_names)
-    s = scoring.score(lab.labels, raw.truth_labels, present, len(names))
-    print(f"{'synthetic 5 min 120Hz':<22}{'all':<9}{'T-pose':<9}{'robust':<8}{s.marker_accuracy:>14.4f}"
-          f"{s.frame_accuracy:>13.4f}{segment_right(lab.labels, raw, take.markerset):>14.4f}"
-          f"{s.ghost_labeled_share:>15.4f}{'-':>13}{seconds:>9.2f}")
-    if s.marker_correct < s.marker_points:
-        print(f"{'':<{names_width}}most confused: {confusions(lab.labels, raw, names)}")
+    results = []
+    for seed in range(min(seeds, 3)):
+        rng = np.random.default_rng(SEED if seed == 0 else (SEED, seed))
+        truth = scenarios.random_gaps(scenarios.add_noise(take.truth, 0.002, rng), 0.05, 1, 10, rng=rng)
+        raw = scenarios.make_raw(truth, rng, ghosts=scenarios.make_ghosts(truth, 3.0, rng))
+        present = np.isfinite(raw.points).all(axis=2)
+        results.append(label_and_score("T-pose", "robust", take.model, take.markerset, truth, truth, raw, present,
+                                       None, _Z_UP, names))
+    print_row("synthetic 5 min 120Hz", "all", "T-pose", "robust", results, names)
 
 
-def run_take(row, capture, markerset, templates, scenario_names, kinds, methods, arm_segments=ARM_SEGMENTS,
+class _Z_UP:  # stands in for a capture where only the up axis is read
+    up_axis = "Z"
+
+
+def run_take(row, capture, markerset, templates, scenario_names, kinds, methods, seeds, arm_segments=ARM_SEGMENTS,
              renamed=None):
     """Every scenario of one take with the templates asked for (templates: "same", "other", "own";
     "other" only where the take has another subject's static trial); ``renamed``: the marker index
@@ -264,22 +293,28 @@ def run_take(row, capture, markerset, templates, scenario_names, kinds, methods,
     if renamed is not None:
         truth = truth[:, renamed]
     for k, name in enumerate(scenario_names):
-        rng = np.random.default_rng(SEED + k)
-        perturbed, ghosts, arm = make_scenario(name, truth, capture, markerset, rng, arm_segments)
-        raw = scenarios.make_raw(perturbed, rng, ghosts=ghosts)
-        present = np.isfinite(raw.points).all(axis=2)
         static = templates.get("other" if name == "other" else "same")
         kind = templates.get("other_kind", "static") if name == "other" else "static"
         runs = [(kind, static)] if "static" in kinds and static is not None else []
         if "own" in kinds and name != "other":  # "other" is about the static trials only
             runs.append(("own", templates["own"]))
-        for kind, model in runs:
-            for method in methods:
-                if kind == "own" and method == "som*" and runs[0][0] == "static":
-                    continue  # som* starts from the take's frame anyway: once per scenario
-                # the own template carries the renamed labels: its runs say nothing of the recorded ones
-                run_one(row, name, kind, method, model, markerset, perturbed, truth, raw, present, arm,
-                        capture, names, renamed if kind != "own" else None)
+        results = collections.defaultdict(list)
+        for seed in range(seeds):
+            # seed 0 is the bench's historical draw; the others vary gaps, ghosts, noise and shuffle
+            rng = np.random.default_rng(SEED + k if seed == 0 else (SEED + k, seed))
+            perturbed, ghosts, arm = make_scenario(name, truth, capture, markerset, rng, arm_segments)
+            raw = scenarios.make_raw(perturbed, rng, ghosts=ghosts)
+            present = np.isfinite(raw.points).all(axis=2)
+            for kind, model in runs:
+                for method in methods:
+                    if kind == "own" and method == "som*" and runs[0][0] == "static":
+                        continue  # som* starts from the take's frame anyway: once per scenario
+                    # the own template carries the renamed labels: its runs say nothing of the recorded ones
+                    results[kind, method].append(
+                        label_and_score(kind, method, model, markerset, perturbed, truth, raw, present, arm,
+                                        capture, names, renamed if kind != "own" else None))
+        for (kind, method), rows in results.items():
+            print_row(row, name, kind, method, rows, names)
         sys.stdout.flush()
 
 
@@ -297,7 +332,7 @@ def reference_naming(row, truth, static, static_name, markerset):
     return label_convention.renaming(pairs, len(names))
 
 
-def opensim_takes(folder, scenario_names, kinds, methods):
+def opensim_takes(folder, scenario_names, kinds, methods, seeds):
     """The OpenSim TRC takes: each with its subject's static trial and the other subject's."""
     markerset = load_markerset(str(folder / MARKERSET))
     for motion, same, other in TAKES:
@@ -309,7 +344,7 @@ def opensim_takes(folder, scenario_names, kinds, methods):
         if renamed is not None:
             truth = truth[:, renamed]
         templates["own"] = own_labels_model(markerset, truth, templates["same"])
-        run_take(motion[:-4], capture, markerset, templates, scenario_names, kinds, methods, renamed=renamed)
+        run_take(motion[:-4], capture, markerset, templates, scenario_names, kinds, methods, seeds, renamed=renamed)
 
 
 def trimmed(capture, markerset):
@@ -323,7 +358,7 @@ def trimmed(capture, markerset):
     return capture
 
 
-def c3d_takes(folder, scenario_names, kinds, methods):
+def c3d_takes(folder, scenario_names, kinds, methods, seeds):
     """The labeled C3D samples with the hand-written marker sets of bench/markersets: the static
     trial where the subject has one, else only the take's own labels as the template."""
     for row, motion, set_file, static, arm_segments, names, other, only in C3D_TAKES:
@@ -345,7 +380,7 @@ def c3d_takes(folder, scenario_names, kinds, methods):
             templates["other"] = own_labels_model(markerset, other_truth, None)
             templates["other_kind"] = "take"
         wanted = [s for s in scenario_names if (s != "other" or other) and (only is None or s in only)]
-        run_take(row, capture, markerset, templates, wanted, kinds, methods, arm_segments, renamed)
+        run_take(row, capture, markerset, templates, wanted, kinds, methods, seeds, arm_segments, renamed)
 
 
 def main(argv=None) -> int:
@@ -356,6 +391,8 @@ def main(argv=None) -> int:
     parser.add_argument("--templates", default="static,own", help="static (the static trials), own (the take's labels)")
     parser.add_argument("--sets", default="opensim,c3d", help="opensim (the TRC takes), c3d (the C3D samples)")
     parser.add_argument("--no-synthetic", action="store_true", help="skip the synthetic everything-at-once take")
+    parser.add_argument("--seeds", type=int, default=5,
+                        help="draws per scenario (default 5; each row prints the worst; 1 = the first draw only)")
     args = parser.parse_args(argv)
     methods = [m for m in args.methods.split(",") if m]
     kinds = [t for t in args.templates.split(",") if t]
@@ -367,14 +404,16 @@ def main(argv=None) -> int:
     if not have_opensim and not have_c3d:
         print(f"no labeled takes at {args.data}: nothing to measure")
     else:
-        print(f"{'take':<22}{'scenario':<9}{'template':<9}{'method':<8}{'markers right':>14}{'frames right':>13}"
-              f"{'segment right':>14}{'ghosts labeled':>15}{'arm from 5th':>13}{'seconds':>9}")
+        print(f"worst of {args.seeds} draws per row (gaps, ghosts, noise and the shuffle drawn anew); "
+              f"'mean': markers right over the draws")
+        print(f"{'take':<22}{'scenario':<9}{'template':<9}{'method':<8}{'markers right':>14}{'mean':>9}"
+              f"{'frames right':>13}{'segment right':>14}{'ghosts labeled':>15}{'arm from 5th':>13}{'seconds':>9}")
     if have_opensim:
-        opensim_takes(opensim, scenario_names, kinds, methods)
+        opensim_takes(opensim, scenario_names, kinds, methods, args.seeds)
     if have_c3d:
-        c3d_takes(c3d, scenario_names, kinds, methods)
+        c3d_takes(c3d, scenario_names, kinds, methods, args.seeds)
     if not args.no_synthetic and "robust" in methods:
-        synthetic_everything()
+        synthetic_everything(args.seeds)
     return 0
 
 
