@@ -13,6 +13,8 @@ labels, shuffles each frame's points and cuts trajectories into fragments at eve
     noise     2 mm of Gaussian noise on every coordinate
     rot90/180/270  the whole take turned about the up axis
     other     the template is the *other* subject's static trial
+    swaps     trajectory swaps, as raw trackers make them where two markers pass close: one a second
+              (at least 3), each fragment then carries one marker and then the other
 
 Each scenario runs with two templates (column "template"):
 
@@ -76,7 +78,8 @@ TAKES = [
 ]
 MARKERSET = "full_body_41.markerset.json"
 ARM_SEGMENTS = ["humerus_l", "radius_l"]
-SCENARIOS = ["clean", "gaps", "arm", "ghosts", "noise", "rot90", "rot180", "rot270", "other"]
+# "swaps" last: a new scenario must not change the draws of the others (their seeds follow the order)
+SCENARIOS = ["clean", "gaps", "arm", "ghosts", "noise", "rot90", "rot180", "rot270", "other", "swaps"]
 MARKERSETS = ROOT / "bench" / "markersets"  # hand-written from the C3D files' labels
 
 # The labeled C3D samples in c3d_samples/: (row name, motion take, marker set in bench/markersets,
@@ -304,6 +307,8 @@ def run_take(row, capture, markerset, templates, scenario_names, kinds, methods,
             rng = np.random.default_rng(SEED + k if seed == 0 else (SEED + k, seed))
             perturbed, ghosts, arm = make_scenario(name, truth, capture, markerset, rng, arm_segments)
             raw = scenarios.make_raw(perturbed, rng, ghosts=ghosts)
+            if name == "swaps":
+                raw = scenarios.swap_fragments(raw, max(3, round(truth.shape[0] / capture.rate)), rng)
             present = np.isfinite(raw.points).all(axis=2)
             for kind, model in runs:
                 for method in methods:

@@ -185,3 +185,30 @@ def test_bad_shapes_raise_value_error():
         scenarios.make_raw(np.zeros((4, 2, 3)), ghosts=np.zeros((5, 1, 3)))
     with pytest.raises(ValueError, match="share"):
         scenarios.random_gaps(np.zeros((4, 2, 3)), share=1.5)
+
+
+def test_swap_fragments_exchange_two_near_markers_mid_fragment(take):
+    rng = np.random.default_rng(3)
+    raw = scenarios.make_raw(take.truth, rng)
+    swapped = scenarios.swap_fragments(raw, 6, rng)
+    np.testing.assert_array_equal(swapped.truth_labels, raw.truth_labels)
+    np.testing.assert_array_equal(np.isnan(swapped.points), np.isnan(raw.points))
+    ok = swapped.fragments >= 0
+    np.testing.assert_array_equal(ok, raw.fragments >= 0)
+    # every fragment id stays one per frame; some now carry two markers, each a contiguous run
+    for f in range(swapped.frames):
+        ids = swapped.fragments[f][ok[f]]
+        assert ids.size == np.unique(ids).size
+    frag, truth = swapped.fragments[ok], swapped.truth_labels[ok]
+    carried = {int(i): set(truth[frag == i].tolist()) for i in np.unique(frag)}
+    two = [i for i, markers in carried.items() if len(markers) > 1]
+    assert 2 <= len(two) <= 12  # 6 swaps: two fragments each (fewer if one is swapped twice)
+    assert all(len(markers) == 1 for markers in
+               ({int(i): set(raw.truth_labels[ok][raw.fragments[ok] == i].tolist())
+                 for i in np.unique(raw.fragments[ok])}).values())
+
+
+def test_swap_fragments_says_when_nothing_can_swap():
+    truth = np.zeros((5, 1, 3), dtype=np.float32)  # one marker: no pair to swap
+    with pytest.raises(ValueError, match="places to swap"):
+        scenarios.swap_fragments(scenarios.make_raw(truth, np.random.default_rng(0)), 1, np.random.default_rng(0))

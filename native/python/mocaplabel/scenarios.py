@@ -305,3 +305,35 @@ def make_raw(truth, rng=None, ghosts=None) -> RawTake:
     fragments[f, slot] = sample_frag
     labels[f, slot] = sample_truth
     return RawTake(points, fragments, labels, fragment_truth)
+
+
+def swap_fragments(raw: RawTake, swaps: int = 10, rng=None) -> RawTake:
+    """The raw take with ``swaps`` trajectory swaps, as a raw tracker makes them where two markers
+    pass close: at a random frame a marker's fragment and the fragment of the marker nearest to it
+    (both seen the frame before) exchange their ids from that frame on, so each fragment carries
+    one marker and then the other. ``fragment_truth`` keeps each fragment's marker at its start;
+    ``truth_labels`` (per point) stay right. ValueError when the take has too few markers seen
+    together to swap.
+    """
+    rng = _generator(rng)
+    fragments = raw.fragments.copy()
+    done, tries = 0, 0
+    while done < swaps:
+        tries += 1
+        if tries > 100 * max(swaps, 1):
+            raise ValueError(f"found only {done} of {swaps} places to swap two fragments")
+        t = int(rng.integers(1, raw.frames))
+        mine = np.flatnonzero(raw.truth_labels[t] >= 0)
+        if mine.size < 2:
+            continue
+        a = int(rng.choice(mine))
+        others = mine[mine != a]
+        b = int(others[np.argmin(np.linalg.norm(raw.points[t, others] - raw.points[t, a], axis=1))])
+        fa, fb = fragments[t, a], fragments[t, b]
+        if not (np.isin(fa, fragments[t - 1]) and np.isin(fb, fragments[t - 1])):
+            continue  # a swap is mid-fragment: both must have been tracked into this frame
+        later = fragments[t:]
+        is_a, is_b = later == fa, later == fb
+        later[is_a], later[is_b] = fb, fa
+        done += 1
+    return RawTake(raw.points, fragments, raw.truth_labels, raw.fragment_truth)
