@@ -13,6 +13,8 @@ labels, shuffles each frame's points and cuts trajectories into fragments at eve
     noise     2 mm of Gaussian noise on every coordinate
     rot90/180/270  the whole take turned about the up axis
     other     the template is the *other* subject's static trial
+    lost      every marker gone for 0.5 s (the subject out of the volume, the cameras blocked), then
+              back: the labeler must find the body again by itself
     swaps     trajectory swaps, as raw trackers make them where two markers pass close: one a second
               (at least 3), each fragment then carries one marker and then the other
 
@@ -35,7 +37,7 @@ and each row prints the worst draw, since one lucky draw says little. Printed pe
 and method: the share of visible marker samples labeled right, the share of frames with every
 label right, the share of marker samples labeled with a marker of the right segment ("segment
 right": tells exchanges inside a segment from worse errors), the share of ghost points that took a
-label, for "arm" the share of the arm's samples right from its 5th frame back on, and the seconds. The most frequent confusions
+label, for "arm" ("lost") the share of the arm's (all) samples right from the 5th frame back on, and the seconds. The most frequent confusions
 of each robust run follow (they show what is left, e.g. a pair labeled the other way round).
 Then the labeled C3D samples in DIR/c3d_samples (--sets c3d), with the marker sets written by hand
 from their labels in bench/markersets (physical markers only: no virtual points or model outputs):
@@ -78,8 +80,8 @@ TAKES = [
 ]
 MARKERSET = "full_body_41.markerset.json"
 ARM_SEGMENTS = ["humerus_l", "radius_l"]
-# "swaps" last: a new scenario must not change the draws of the others (their seeds follow the order)
-SCENARIOS = ["clean", "gaps", "arm", "ghosts", "noise", "rot90", "rot180", "rot270", "other", "swaps"]
+# "swaps", "lost" last: a new scenario must not change the draws of the others (their seeds follow the order)
+SCENARIOS = ["clean", "gaps", "arm", "ghosts", "noise", "rot90", "rot180", "rot270", "other", "swaps", "lost"]
 MARKERSETS = ROOT / "bench" / "markersets"  # hand-written from the C3D files' labels
 
 # The labeled C3D samples in c3d_samples/: (row name, motion take, marker set in bench/markersets,
@@ -105,6 +107,7 @@ C3D_TAKES = [
     ("eb015_gait", "sample01_Eb015pr.c3d", "eb015_clusters_26.markerset.json", None, LOWER_LIMB, "labels", None, None),
 ]
 ARM_SECONDS = 2.0
+LOST_SECONDS = 0.5
 SEED = 2026
 
 
@@ -130,6 +133,11 @@ def make_scenario(name, truth, capture, markerset, rng, arm_segments=ARM_SEGMENT
         start = max(0, (truth.shape[0] - n) // 3)
         arm = scenarios.segment_markers(markerset, arm_segments)
         return scenarios.remove_markers(truth, arm, start, n), None, (arm, start + n)
+    if name == "lost":
+        n = int(round(LOST_SECONDS * capture.rate))
+        start = max(0, (truth.shape[0] - n) // 3)
+        every = list(range(truth.shape[1]))
+        return scenarios.remove_markers(truth, every, start, n), None, (every, start + n)
     if name == "ghosts":
         return truth, scenarios.make_ghosts(truth, 3.0, rng), None
     if name == "noise":
@@ -253,7 +261,7 @@ def print_row(row, name, kind, method, results, names):
     mean = float(np.mean([r["markers"] for r in results]))
     seconds = float(np.mean([r["seconds"] for r in results]))
     print(f"{row:<22}{name:<9}{kind:<9}{method:<8}{worst('markers'):>14.4f}{mean:>9.4f}{worst('frames'):>13.4f}"
-          f"{worst('segment'):>14.4f}{ghost:>15}{after:>13}{seconds:>9.2f}")
+          f"{worst('segment'):>14.4f}{ghost:>15}{after:>14}{seconds:>9.2f}")
     confused = sum((r["confused"] for r in results), collections.Counter())
     if method == "robust" and confused:
         name_of = lambda i: names[i] if i >= 0 else "-"
@@ -412,7 +420,7 @@ def main(argv=None) -> int:
         print(f"worst of {args.seeds} draws per row (gaps, ghosts, noise and the shuffle drawn anew); "
               f"'mean': markers right over the draws")
         print(f"{'take':<22}{'scenario':<9}{'template':<9}{'method':<8}{'markers right':>14}{'mean':>9}"
-              f"{'frames right':>13}{'segment right':>14}{'ghosts labeled':>15}{'arm from 5th':>13}{'seconds':>9}")
+              f"{'frames right':>13}{'segment right':>14}{'ghosts labeled':>15}{'back from 5th':>14}{'seconds':>9}")
     if have_opensim:
         opensim_takes(opensim, scenario_names, kinds, methods, args.seeds)
     if have_c3d:
