@@ -303,7 +303,8 @@ def run_take(row, capture, markerset, templates, scenario_names, kinds, methods,
     truth = scenarios.truth_from_capture(capture, markerset)
     if renamed is not None:
         truth = truth[:, renamed]
-    for k, name in enumerate(scenario_names):
+    for name in scenario_names:
+        k = SCENARIOS.index(name)  # a scenario's draws do not depend on which others run
         static = templates.get("other" if name == "other" else "same")
         kind = templates.get("other_kind", "static") if name == "other" else "static"
         runs = [(kind, static)] if "static" in kinds and static is not None else []
