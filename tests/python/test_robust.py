@@ -163,3 +163,18 @@ def test_finds_the_body_again_after_most_markers_were_gone(walk):
         after = score_of(lab, raw, slice(145, None))
         assert after.marker_accuracy >= 0.99, after.summary()
         assert score_of(lab, raw).wrong_labels == 0
+
+
+def test_every_marker_gone_mid_take_and_at_its_end(walk):
+    """The subject out of the volume for 0.5 s, then back, and gone again for the last 0.6 s, with
+    a template from a mid-stride frame: each stretch between the losses finds the body from its own
+    start, and no sweep starts inside a loss (a sweep seeded there re-initialised the hands from one
+    frame and put their labels round: 98.7 %)."""
+    every = list(range(walk.truth.shape[1]))
+    truth = scenarios.remove_markers(walk.truth, every, 120, 30)      # 60 Hz: 0.5 s
+    truth = scenarios.remove_markers(truth, every, truth.shape[0] - 36, 36)
+    model = _core.SkeletonModel(walk.markerset, walk.truth[90].astype(np.float64))
+    for seed in (0, 1):
+        raw = scenarios.make_raw(truth, np.random.default_rng(seed))
+        s = score_of(label(model, raw), raw)
+        assert s.marker_accuracy >= 0.995, s.summary()

@@ -14,6 +14,7 @@
 #include "mocaplabel/robust/subject_geometry.hpp"
 #include "mocaplabel/robust/swap_check.hpp"
 #include "mocaplabel/robust/sweep_merge.hpp"
+#include "mocaplabel/robust/take_pieces.hpp"
 #include "mocaplabel/robust/tracker.hpp"
 
 namespace mocaplabel::robust {
@@ -21,6 +22,9 @@ namespace {
 
 // Labels of the first sweep trusted for measuring the subject.
 constexpr float kGeometryConfidence = 0.5f;
+// Lost frames in a row that cut the take (take_pieces): a frame or two with
+// most markers gone is bridged by the tracker; longer, every piece starts anew.
+constexpr Index kMinLostRun = 3;
 
 struct Start {
   Index frame = -1;
@@ -84,6 +88,54 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw InvalidArgument("RobustParams." + what);
 }
 
+// One piece of the take (see take_pieces): its own start, the first sweep
+// both ways, the take-level exchange checks, the subject's geometry and the
+// second sweep, merged into labels/conf (the piece's rows of the take's arrays).
+// `seen`: the piece's frames from its first to its last one that is not lost
+// (piece frame numbers, see seen_span).
+void label_piece(const BodyModel& templ, const PointFrames& take, const std::int32_t* fragments, FrameRange seen,
+                 const RobustParams& params, const Eigen::Vector3d& up, int n_markers, std::int32_t* labels,
+                 float* conf, float* positions, ProgressReporter& progress, Index& done) {
+  const double init_gate = params.fill_gate * templ.height();
+  const Start start = choose_start(templ, take, up, init_gate, params.init_candidates);
+  ++done;
+  if (start.frame < 0) return;  // no frame with three points: nothing to label
+
+  BodyModel body = templ;
+  body.scale_shapes(start.init.scale);
+  SweepOutput first{labels, conf, positions};
+  write_start(start, take, init_gate, first.labels, first.confidence);
+  {
+    Tracker tracker(body, templ, take, fragments, params, up);
+    sweep(tracker, start.frame, take.frames - 1, 0, first, progress, done);
+  }
+  exchange_mirrored_labels(body, take, first.labels);
+  exchange_by_handedness(body, take, first.labels);
+  exchange_by_neighbours(body, take, first.labels, params.length_tolerance * body.height(), params.length_slack);
+  if (params.mirror_check) exchange_by_chirality(body, take, first.labels);
+
+  if (params.backward_pass && take.frames > 1) {
+    if (params.refine_geometry)
+      measure_subject_geometry(body, take, first.labels, first.confidence, kGeometryConfidence);
+    const size_t cells = static_cast<size_t>(take.frames * take.points);
+    std::vector<std::int32_t> labels2(labels, labels + cells);
+    std::vector<float> conf2(conf, conf + cells);
+    SweepOutput second{labels2.data(), conf2.data(), nullptr};
+    Tracker tracker(body, templ, take, fragments, params, up);
+    tracker.set_check_exchanges(params.refine_geometry);
+    // Each frame is now reached from the other side: frames after the start
+    // from the last seen frame back, frames before it from the first seen one
+    // on. Not from a lost frame at the piece's end: the few labels the first
+    // sweep kept there would seed the whole second sweep with a guess.
+    const Index last = seen.begin < 0 ? take.frames - 1 : seen.end - 1;
+    const Index first_seen = seen.begin < 0 ? 0 : seen.begin;
+    if (start.frame < last) sweep(tracker, last, last, start.frame + 1, second, progress, done);
+    if (start.frame > first_seen) sweep(tracker, first_seen, start.frame - 1, first_seen, second, progress, done);
+    merge_sweeps(take.frames, take.points, n_markers, labels, conf, labels2.data(), conf2.data());
+  }
+  if (params.mirror_check) exchange_mirrored_frames(body, take, labels);
+}
+
 }  // namespace
 
 void validate(const RobustParams& p) {
@@ -123,41 +175,19 @@ Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const
   up[up_axis] = 1.0;
 
   const BodyModel templ(model);
-  const double init_gate = params.fill_gate * templ.height();
-  const Start start = choose_start(templ, take, up, init_gate, params.init_candidates);
   progress.update(0);
-  if (start.frame < 0) return out;  // no frame with three points: nothing to label
-
-  BodyModel body = templ;
-  body.scale_shapes(start.init.scale);
-  SweepOutput first{out.labels.data(), out.confidence.data(), params.keep_positions ? out.positions.data() : nullptr};
-  write_start(start, take, init_gate, first.labels, first.confidence);
-  Index done = 1;
-  {
-    Tracker tracker(body, templ, take, fragments, params, up);
-    sweep(tracker, start.frame, take.frames - 1, 0, first, progress, done);
+  Index done = 0;
+  const std::vector<char> lost = lost_frames(take, n_markers, params.reinit_share);
+  for (const FrameRange& piece : split_at_losses(lost, kMinLostRun)) {
+    const Index offset = piece.begin * take.points;
+    const PointFrames part{take.point(piece.begin, 0), piece.end - piece.begin, take.points};
+    FrameRange seen = seen_span(lost, piece);
+    if (seen.begin >= 0) seen = {seen.begin - piece.begin, seen.end - piece.begin};
+    label_piece(templ, part, fragments ? fragments + offset : nullptr, seen, params, up, n_markers,
+                out.labels.data() + offset, out.confidence.data() + offset,
+                params.keep_positions ? out.positions.data() + piece.begin * n_markers * 3 : nullptr, progress, done);
   }
-  exchange_mirrored_labels(body, take, first.labels);
-  exchange_by_handedness(body, take, first.labels);
-  exchange_by_neighbours(body, take, first.labels, params.length_tolerance * body.height(), params.length_slack);
-  if (params.mirror_check) exchange_by_chirality(body, take, first.labels);
-
-  if (params.backward_pass && take.frames > 1) {
-    if (params.refine_geometry)
-      measure_subject_geometry(body, take, first.labels, first.confidence, kGeometryConfidence);
-    std::vector<std::int32_t> labels2(out.labels);
-    std::vector<float> conf2(out.confidence);
-    SweepOutput second{labels2.data(), conf2.data(), nullptr};
-    Tracker tracker(body, templ, take, fragments, params, up);
-    tracker.set_check_exchanges(params.refine_geometry);
-    // Each frame is now reached from the other side: frames after the start
-    // from the last frame back, frames before it from the first frame on.
-    if (start.frame < take.frames - 1) sweep(tracker, take.frames - 1, take.frames - 1, start.frame + 1, second, progress, done);
-    if (start.frame > 0) sweep(tracker, 0, start.frame - 1, 0, second, progress, done);
-    merge_sweeps(take.frames, take.points, n_markers, out.labels.data(), out.confidence.data(), labels2.data(),
-                 conf2.data());
-  }
-  if (params.mirror_check) exchange_mirrored_frames(body, take, out.labels.data());
+  // Over the whole take: a fragment tracked through a lost stretch votes across the pieces.
   if (params.fragment_vote && fragments)
     vote_fragments(take.frames, take.points, n_markers, fragments, out.labels.data(), out.confidence.data());
 
