@@ -107,6 +107,8 @@ C3D_TAKES = [
     ("eb015_gait", "sample01_Eb015pr.c3d", "eb015_clusters_26.markerset.json", None, LOWER_LIMB, "labels", None, None),
 ]
 ARM_SECONDS = 2.0
+MARKDOWN = False  # --markdown: rows as a markdown table, notes after it
+NOTES: list[str] = []
 LOST_SECONDS = 0.5
 SEED = 2026
 
@@ -260,6 +262,14 @@ def print_row(row, name, kind, method, results, names):
     after = f"{min(arms):.4f}" if arms else "-"
     mean = float(np.mean([r["markers"] for r in results]))
     seconds = float(np.mean([r["seconds"] for r in results]))
+    recorded = min(r["recorded"] for r in results) if "recorded" in results[0] else None
+    if MARKDOWN:
+        pct = lambda x: f"{100 * x:.2f} %"
+        as_recorded = f"as recorded {pct(recorded[0])}" if recorded else ""
+        print(f"| {row} | {name} | {kind} | {method} | {pct(worst('markers'))} | {pct(mean)} | {pct(worst('frames'))} "
+              f"| {pct(worst('segment'))} | {pct(max(ghosts)) if ghosts else '-'} | {pct(min(arms)) if arms else '-'} "
+              f"| {as_recorded} |")
+        return
     print(f"{row:<22}{name:<9}{kind:<9}{method:<8}{worst('markers'):>14.4f}{mean:>9.4f}{worst('frames'):>13.4f}"
           f"{worst('segment'):>14.4f}{ghost:>15}{after:>14}{seconds:>9.2f}")
     confused = sum((r["confused"] for r in results), collections.Counter())
@@ -267,9 +277,8 @@ def print_row(row, name, kind, method, results, names):
         name_of = lambda i: names[i] if i >= 0 else "-"
         top = ", ".join(f"{name_of(t)}->{name_of(l)} {n}" for (t, l), n in confused.most_common(4))
         print(f"{'':<48}most confused: {top}")
-    if "recorded" in results[0]:
-        markers, frames = min(r["recorded"] for r in results)
-        print(f"{'':<48}against the labels as recorded: {markers:.4f} markers, {frames:.4f} frames")
+    if recorded:
+        print(f"{'':<48}against the labels as recorded: {recorded[0]:.4f} markers, {recorded[1]:.4f} frames")
 
 
 def synthetic_everything(seeds):
@@ -341,8 +350,12 @@ def reference_naming(row, truth, static, static_name, markerset):
     if not pairs:
         return None
     names = list(markerset.marker_names)
-    print(label_convention.describe(pairs, names, row, static_name))
-    print(f"  -> {row} is scored in {static_name}'s naming; 'against the labels as recorded' gives the other")
+    said = (label_convention.describe(pairs, names, row, static_name) +
+            f"\n  -> {row} is scored in {static_name}'s naming; 'as recorded' gives the score against its own labels")
+    if MARKDOWN:
+        NOTES.append(said)  # a line inside a markdown table would end it
+    else:
+        print(said)
     return label_convention.renaming(pairs, len(names))
 
 
@@ -405,9 +418,12 @@ def main(argv=None) -> int:
     parser.add_argument("--templates", default="static,own", help="static (the static trials), own (the take's labels)")
     parser.add_argument("--sets", default="opensim,c3d", help="opensim (the TRC takes), c3d (the C3D samples)")
     parser.add_argument("--no-synthetic", action="store_true", help="skip the synthetic everything-at-once take")
+    parser.add_argument("--markdown", action="store_true", help="print the table as markdown (for the README)")
     parser.add_argument("--seeds", type=int, default=5,
                         help="draws per scenario (default 5; each row prints the worst; 1 = the first draw only)")
     args = parser.parse_args(argv)
+    global MARKDOWN
+    MARKDOWN = args.markdown
     methods = [m for m in args.methods.split(",") if m]
     kinds = [t for t in args.templates.split(",") if t]
     scenario_names = [s for s in args.scenarios.split(",") if s]
@@ -420,6 +436,10 @@ def main(argv=None) -> int:
     else:
         print(f"worst of {args.seeds} draws per row (gaps, ghosts, noise and the shuffle drawn anew); "
               f"'mean': markers right over the draws")
+    if MARKDOWN and (have_opensim or have_c3d):
+        print("\n| take | scenario | template | method | markers right | mean | frames right | segment right "
+              "| ghosts labeled | back from 5th | |\n|---|---|---|---|---|---|---|---|---|---|---|")
+    elif have_opensim or have_c3d:
         print(f"{'take':<22}{'scenario':<9}{'template':<9}{'method':<8}{'markers right':>14}{'mean':>9}"
               f"{'frames right':>13}{'segment right':>14}{'ghosts labeled':>15}{'back from 5th':>14}{'seconds':>9}")
     if have_opensim:
@@ -428,6 +448,8 @@ def main(argv=None) -> int:
         c3d_takes(c3d, scenario_names, kinds, methods, args.seeds)
     if not args.no_synthetic and "robust" in methods:
         synthetic_everything(args.seeds)
+    for note in NOTES:
+        print(f"\n{note}")
     return 0
 
 
