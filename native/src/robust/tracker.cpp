@@ -34,8 +34,7 @@ Tracker::Tracker(const BodyModel& body, const BodyModel& templ, const PointFrame
       up_(up),
       track_gate_(params.track_gate * body.height()),
       fill_gate_(params.fill_gate * body.height()),
-      length_tol_(params.length_tolerance * body.height()),
-      runs_of_fragments_(fragments, take.frames * take.points) {
+      length_tol_(params.length_tolerance * body.height()) {
   const int m = body.marker_count();
   state_.resize(m);
   point_of_marker_.assign(m, -1);
@@ -62,17 +61,7 @@ int Tracker::linked_marker(Index row) const {
   return it != prev_fragments_.end() && it->first == f ? it->second : -1;
 }
 
-bool Tracker::coexisted(int marker, Index row) const {
-  const MarkerState& s = state_[static_cast<size_t>(marker)];
-  const std::int32_t f = point_fragment_[static_cast<size_t>(row)];
-  if (!fragments_ || !s.ever || s.fragment < 0 || f < 0 || f == s.fragment) return false;
-  return runs_of_fragments_.seen_since(f, s.last_seen, t_, dir_);
-}
-
 void Tracker::seed(Index frame, int dir, const SweepOutput& out) {
-  runs_of_fragments_.clear();
-  t_ = frame;
-  dir_ = dir;
   gather_frame(take_, frame, frame_);
   const int n_markers = body_.marker_count();
   std::fill(point_of_marker_.begin(), point_of_marker_.end(), -1);
@@ -112,7 +101,6 @@ void Tracker::seed(Index frame, int dir, const SweepOutput& out) {
 
 void Tracker::step(Index t, int dir, const SweepOutput& out) {
   t_ = t;
-  dir_ = dir;
   gather_frame(take_, t, frame_);
   const Index n = frame_.size();
   std::fill(point_of_marker_.begin(), point_of_marker_.end(), -1);
@@ -340,7 +328,6 @@ void Tracker::commit(Index t, const SweepOutput& out) {
   prev_fragments_.clear();
   if (fragments_)
     for (Index i = 0; i < frame_.size(); ++i) {
-      runs_of_fragments_.see(point_fragment_[static_cast<size_t>(i)], t, dir_);
       const int m = marker_of_point_[static_cast<size_t>(i)];
       if (m >= 0 && point_fragment_[static_cast<size_t>(i)] >= 0)
         prev_fragments_.push_back({point_fragment_[static_cast<size_t>(i)], m});

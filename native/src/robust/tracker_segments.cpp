@@ -50,7 +50,7 @@ void Tracker::stage_rigid_fill(size_t set_index) {
     fill_gate_of_[static_cast<size_t>(m)] = gate;
     rows.push_back(m);
     for (Index p = 0; p < frame_.size(); ++p) {
-      if (marker_of_point_[static_cast<size_t>(p)] >= 0 || coexisted(m, p)) continue;
+      if (marker_of_point_[static_cast<size_t>(p)] >= 0) continue;
       const double d2 = (frame_.xyz.row(p).transpose() - predicted_[m]).squaredNorm() / g2;
       if (d2 < 1.0) edges_.push_back({m, static_cast<int>(p), d2});
     }
@@ -222,10 +222,13 @@ void Tracker::stage_structure(size_t set_index) {
       const Eigen::Vector3d heading = st.has_vel ? Eigen::Vector3d(st.pos + st.vel * static_cast<double>(hidden)) : st.pos;
       q.known[i].push_back({heading, 0.0, track_gate_ * (1.0 + 0.5 * static_cast<double>(hidden))});
     }
-    // The segment's rigid fit predicted it this frame and found nothing
-    // there: a find from distances must still be near that prediction.
+    // The segment's rigid fit predicted it this frame and found nothing in
+    // its gate: a find from distances must still be near that prediction,
+    // within half as much again (soft tissue the fit's gate missed), not
+    // anywhere the distances allow (a ghost beside the hidden marker).
     if (estimated_[static_cast<size_t>(missing[i])])
-      q.known[i].push_back({predicted_[static_cast<size_t>(missing[i])], 0.0, fill_gate_of_[static_cast<size_t>(missing[i])]});
+      q.known[i].push_back({predicted_[static_cast<size_t>(missing[i])], 0.0,
+                            1.5 * fill_gate_of_[static_cast<size_t>(missing[i])]});
     anchored = anchored || !q.known[i].empty();
     q.need[i] = std::min<int>(2, static_cast<int>(nbs[static_cast<size_t>(missing[i])].size()));
   }
@@ -236,7 +239,7 @@ void Tracker::stage_structure(size_t set_index) {
   if (q.free_points.empty()) return;
   const auto found = search_structure(q, frame_.xyz);
   for (size_t i = 0; i < k; ++i) {
-    if (found.point[i] < 0 || coexisted(missing[i], found.point[i])) continue;
+    if (found.point[i] < 0) continue;
     point_of_marker_[static_cast<size_t>(missing[i])] = found.point[i];
     marker_of_point_[static_cast<size_t>(found.point[i])] = missing[i];
     conf_[static_cast<size_t>(missing[i])] = static_cast<float>(0.6 * found.quality[i]);

@@ -18,7 +18,6 @@
 
 #include "mocaplabel/core/point_frames.hpp"
 #include "mocaplabel/robust/body_model.hpp"
-#include "mocaplabel/robust/fragment_runs.hpp"
 #include "mocaplabel/robust/frame_points.hpp"
 #include "mocaplabel/robust/robust_params.hpp"
 
@@ -85,9 +84,6 @@ class Tracker {
   // last params.confirm_frames frames.
   void confirm_runs(Index t, const SweepOutput& out);
   int linked_marker(Index row) const;
-  // Whether point `row`'s fragment was already another point in the frame
-  // where hidden `marker` was last seen (two points at once: not the marker).
-  bool coexisted(int marker, Index row) const;
 
   const BodyModel& body_;
   const BodyModel& templ_;
@@ -128,8 +124,6 @@ class Tracker {
   std::vector<int> uf_;
   std::vector<int> comp_of_root_;
   std::vector<std::vector<int>> comp_edges_;
-  FragmentRuns runs_of_fragments_;  // this sweep direction's unbroken runs of each fragment
-  int dir_ = 1;                     // direction of the sweep
   std::vector<std::int32_t> here_;  // fragments present this frame, sorted
   int reinits_ = 0;
   Index t_ = 0;  // frame being labeled
