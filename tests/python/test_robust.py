@@ -93,6 +93,37 @@ def test_a_fragment_keeps_one_label(walk):
     assert not changes.any(), f"{int(changes.sum())} fragments carry more than one label"
 
 
+def swap_at(raw, t, a):
+    """The raw take with the trajectory of the point truly marker ``a`` at frame t and that of the
+    marker nearest to it exchanging ids from frame t on, as a raw tracker swaps two markers."""
+    seen = np.flatnonzero(raw.truth_labels[t] >= 0)
+    sa = int(np.flatnonzero(raw.truth_labels[t] == a)[0])
+    others = seen[seen != sa]
+    sb = int(others[np.argmin(np.linalg.norm(raw.points[t, others] - raw.points[t, sa], axis=1))])
+    fa, fb = raw.fragments[t, sa], raw.fragments[t, sb]
+    later = raw.fragments[t:]
+    is_a, is_b = later == fa, later == fb
+    later[is_a], later[is_b] = fb, fa
+
+
+def test_a_swapped_trajectory_does_not_carry_its_label_across_the_swap(walk):
+    raw = scenarios.make_raw(scenarios.add_noise(walk.truth, 0.002, np.random.default_rng(11)),
+                             np.random.default_rng(12))
+    raw = scenarios.RawTake(raw.points, raw.fragments.copy(), raw.truth_labels, raw.fragment_truth)
+    # Late and early swaps leave one side of each fragment short: a vote over whole fragments
+    # gives that side the other marker's label.
+    swaps = [(200, 5), (215, 20), (30, 33), (120, 12)]
+    for t, a in swaps:
+        swap_at(raw, t, a)
+    lab = label(walk.model, raw)
+    present = np.isfinite(raw.points).all(axis=2)
+    for t, _ in swaps:
+        wrong = present[t:] & (lab.labels[t:] != raw.truth_labels[t:])
+        assert not wrong.any(), f"{int(wrong.sum())} samples wrong after the swap at frame {t}"
+    wrong = present[:30] & (lab.labels[:30] != raw.truth_labels[:30])
+    assert not wrong.any(), f"{int(wrong.sum())} samples wrong before the first swap"
+
+
 def test_confidence_and_positions(walk):
     raw = scenarios.make_raw(walk.truth[:60], np.random.default_rng(7))
     lab = label(walk.model, raw)

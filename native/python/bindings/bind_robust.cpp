@@ -41,6 +41,9 @@ void define_robust(py::module_& m) {
                      "it spans with the markers around it in the template (default True).")
       .def_readwrite("fragment_vote", &RobustParams::fragment_vote,
                      "Give each fragment the label most of its length carries (default True).")
+      .def_readwrite("cut_swaps", &RobustParams::cut_swaps,
+                     "Cut a fragment where its points show it swapped ids with another (each continues where the "
+                     "other was heading), so the tracker and the vote keep the parts apart (default True).")
       .def_readwrite("min_confidence", &RobustParams::min_confidence,
                      "Drop labels whose confidence is below this (default 0.0).")
       .def("__repr__", [](const RobustParams& p) {

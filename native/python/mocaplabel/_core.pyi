@@ -107,6 +107,7 @@ class RobustParams:
     refine_geometry: bool    # measure the subject's geometry between sweeps (True)
     mirror_check: bool       # undo exchanges that mirror a segment, by the template's signs (True)
     fragment_vote: bool      # one label per fragment unless it swapped (True)
+    cut_swaps: bool          # cut fragments where their points show a swap (True)
     min_confidence: float    # drop labels below this confidence (0.0)
 
 def robust_label(model: SkeletonModel, points: npt.ArrayLike, fragments: Optional[npt.ArrayLike],

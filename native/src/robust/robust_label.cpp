@@ -8,6 +8,7 @@
 #include "mocaplabel/core/errors.hpp"
 #include "mocaplabel/robust/body_model.hpp"
 #include "mocaplabel/robust/chirality_check.hpp"
+#include "mocaplabel/robust/fragment_cuts.hpp"
 #include "mocaplabel/robust/fragment_vote.hpp"
 #include "mocaplabel/robust/frame_points.hpp"
 #include "mocaplabel/robust/initialisation.hpp"
@@ -127,6 +128,14 @@ Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const
   const Start start = choose_start(templ, take, up, init_gate, params.init_candidates);
   progress.update(0);
   if (start.frame < 0) return out;  // no frame with three points: nothing to label
+
+  // Trajectories the raw tracker swapped are cut where they swapped: each
+  // piece is one marker, for the tracker's fragment prior and for the vote.
+  std::vector<std::int32_t> pieces;
+  if (fragments && params.cut_swaps) {
+    pieces = cut_swapped_fragments(take, fragments);
+    fragments = pieces.data();
+  }
 
   BodyModel body = templ;
   body.scale_shapes(start.init.scale);

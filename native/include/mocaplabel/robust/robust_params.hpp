@@ -42,6 +42,9 @@ struct RobustParams {
   bool mirror_check = true;
   // Give each fragment (trajectory id) the label most of its length carries.
   bool fragment_vote = true;
+  // Cut a fragment where its points show it swapped with another (each one
+  // continues where the other was heading), for the tracker and the vote.
+  bool cut_swaps = true;
   // Labels with a confidence below this are dropped (-1).
   double min_confidence = 0.0;
 };
