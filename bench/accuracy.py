@@ -13,6 +13,8 @@ labels, shuffles each frame's points and cuts trajectories into fragments at eve
     noise     2 mm of Gaussian noise on every coordinate
     rot90/180/270  the whole take turned about the up axis
     other     the template is the *other* subject's static trial
+    lost      every marker gone for 0.5 s (the subject out of the volume, the cameras blocked), then
+              back: the labeler must find the body again by itself
     swaps     trajectory swaps, as raw trackers make them where two markers pass close: one a second
               (at least 3), each fragment then carries one marker and then the other
 
@@ -35,7 +37,7 @@ and each row prints the worst draw, since one lucky draw says little. Printed pe
 and method: the share of visible marker samples labeled right, the share of frames with every
 label right, the share of marker samples labeled with a marker of the right segment ("segment
 right": tells exchanges inside a segment from worse errors), the share of ghost points that took a
-label, for "arm" the share of the arm's samples right from its 5th frame back on, and the seconds. The most frequent confusions
+label, for "arm" ("lost") the share of the arm's (all) samples right from the 5th frame back on, and the seconds. The most frequent confusions
 of each robust run follow (they show what is left, e.g. a pair labeled the other way round).
 Then the labeled C3D samples in DIR/c3d_samples (--sets c3d), with the marker sets written by hand
 from their labels in bench/markersets (physical markers only: no virtual points or model outputs):
@@ -78,8 +80,8 @@ TAKES = [
 ]
 MARKERSET = "full_body_41.markerset.json"
 ARM_SEGMENTS = ["humerus_l", "radius_l"]
-# "swaps" last: a new scenario must not change the draws of the others (their seeds follow the order)
-SCENARIOS = ["clean", "gaps", "arm", "ghosts", "noise", "rot90", "rot180", "rot270", "other", "swaps"]
+# "swaps", "lost" last: a new scenario must not change the draws of the others (their seeds follow the order)
+SCENARIOS = ["clean", "gaps", "arm", "ghosts", "noise", "rot90", "rot180", "rot270", "other", "swaps", "lost"]
 MARKERSETS = ROOT / "bench" / "markersets"  # hand-written from the C3D files' labels
 
 # The labeled C3D samples in c3d_samples/: (row name, motion take, marker set in bench/markersets,
@@ -105,6 +107,9 @@ C3D_TAKES = [
     ("eb015_gait", "sample01_Eb015pr.c3d", "eb015_clusters_26.markerset.json", None, LOWER_LIMB, "labels", None, None),
 ]
 ARM_SECONDS = 2.0
+MARKDOWN = False  # --markdown: rows as a markdown table, notes after it
+NOTES: list[str] = []
+LOST_SECONDS = 0.5
 SEED = 2026
 
 
@@ -130,6 +135,11 @@ def make_scenario(name, truth, capture, markerset, rng, arm_segments=ARM_SEGMENT
         start = max(0, (truth.shape[0] - n) // 3)
         arm = scenarios.segment_markers(markerset, arm_segments)
         return scenarios.remove_markers(truth, arm, start, n), None, (arm, start + n)
+    if name == "lost":
+        n = int(round(LOST_SECONDS * capture.rate))
+        start = max(0, (truth.shape[0] - n) // 3)
+        every = list(range(truth.shape[1]))
+        return scenarios.remove_markers(truth, every, start, n), None, (every, start + n)
     if name == "ghosts":
         return truth, scenarios.make_ghosts(truth, 3.0, rng), None
     if name == "noise":
@@ -252,16 +262,23 @@ def print_row(row, name, kind, method, results, names):
     after = f"{min(arms):.4f}" if arms else "-"
     mean = float(np.mean([r["markers"] for r in results]))
     seconds = float(np.mean([r["seconds"] for r in results]))
+    recorded = min(r["recorded"] for r in results) if "recorded" in results[0] else None
+    if MARKDOWN:
+        pct = lambda x: f"{100 * x:.2f} %"
+        as_recorded = f"as recorded {pct(recorded[0])}" if recorded else ""
+        print(f"| {row} | {name} | {kind} | {method} | {pct(worst('markers'))} | {pct(mean)} | {pct(worst('frames'))} "
+              f"| {pct(worst('segment'))} | {pct(max(ghosts)) if ghosts else '-'} | {pct(min(arms)) if arms else '-'} "
+              f"| {as_recorded} |")
+        return
     print(f"{row:<22}{name:<9}{kind:<9}{method:<8}{worst('markers'):>14.4f}{mean:>9.4f}{worst('frames'):>13.4f}"
-          f"{worst('segment'):>14.4f}{ghost:>15}{after:>13}{seconds:>9.2f}")
+          f"{worst('segment'):>14.4f}{ghost:>15}{after:>14}{seconds:>9.2f}")
     confused = sum((r["confused"] for r in results), collections.Counter())
     if method == "robust" and confused:
         name_of = lambda i: names[i] if i >= 0 else "-"
         top = ", ".join(f"{name_of(t)}->{name_of(l)} {n}" for (t, l), n in confused.most_common(4))
         print(f"{'':<48}most confused: {top}")
-    if "recorded" in results[0]:
-        markers, frames = min(r["recorded"] for r in results)
-        print(f"{'':<48}against the labels as recorded: {markers:.4f} markers, {frames:.4f} frames")
+    if recorded:
+        print(f"{'':<48}against the labels as recorded: {recorded[0]:.4f} markers, {recorded[1]:.4f} frames")
 
 
 def synthetic_everything(seeds):
@@ -295,7 +312,8 @@ def run_take(row, capture, markerset, templates, scenario_names, kinds, methods,
     truth = scenarios.truth_from_capture(capture, markerset)
     if renamed is not None:
         truth = truth[:, renamed]
-    for k, name in enumerate(scenario_names):
+    for name in scenario_names:
+        k = SCENARIOS.index(name)  # a scenario's draws do not depend on which others run
         static = templates.get("other" if name == "other" else "same")
         kind = templates.get("other_kind", "static") if name == "other" else "static"
         runs = [(kind, static)] if "static" in kinds and static is not None else []
@@ -332,8 +350,12 @@ def reference_naming(row, truth, static, static_name, markerset):
     if not pairs:
         return None
     names = list(markerset.marker_names)
-    print(label_convention.describe(pairs, names, row, static_name))
-    print(f"  -> {row} is scored in {static_name}'s naming; 'against the labels as recorded' gives the other")
+    said = (label_convention.describe(pairs, names, row, static_name) +
+            f"\n  -> {row} is scored in {static_name}'s naming; 'as recorded' gives the score against its own labels")
+    if MARKDOWN:
+        NOTES.append(said)  # a line inside a markdown table would end it
+    else:
+        print(said)
     return label_convention.renaming(pairs, len(names))
 
 
@@ -396,9 +418,12 @@ def main(argv=None) -> int:
     parser.add_argument("--templates", default="static,own", help="static (the static trials), own (the take's labels)")
     parser.add_argument("--sets", default="opensim,c3d", help="opensim (the TRC takes), c3d (the C3D samples)")
     parser.add_argument("--no-synthetic", action="store_true", help="skip the synthetic everything-at-once take")
+    parser.add_argument("--markdown", action="store_true", help="print the table as markdown (for the README)")
     parser.add_argument("--seeds", type=int, default=5,
                         help="draws per scenario (default 5; each row prints the worst; 1 = the first draw only)")
     args = parser.parse_args(argv)
+    global MARKDOWN
+    MARKDOWN = args.markdown
     methods = [m for m in args.methods.split(",") if m]
     kinds = [t for t in args.templates.split(",") if t]
     scenario_names = [s for s in args.scenarios.split(",") if s]
@@ -411,14 +436,20 @@ def main(argv=None) -> int:
     else:
         print(f"worst of {args.seeds} draws per row (gaps, ghosts, noise and the shuffle drawn anew); "
               f"'mean': markers right over the draws")
+    if MARKDOWN and (have_opensim or have_c3d):
+        print("\n| take | scenario | template | method | markers right | mean | frames right | segment right "
+              "| ghosts labeled | back from 5th | |\n|---|---|---|---|---|---|---|---|---|---|---|")
+    elif have_opensim or have_c3d:
         print(f"{'take':<22}{'scenario':<9}{'template':<9}{'method':<8}{'markers right':>14}{'mean':>9}"
-              f"{'frames right':>13}{'segment right':>14}{'ghosts labeled':>15}{'arm from 5th':>13}{'seconds':>9}")
+              f"{'frames right':>13}{'segment right':>14}{'ghosts labeled':>15}{'back from 5th':>14}{'seconds':>9}")
     if have_opensim:
         opensim_takes(opensim, scenario_names, kinds, methods, args.seeds)
     if have_c3d:
         c3d_takes(c3d, scenario_names, kinds, methods, args.seeds)
     if not args.no_synthetic and "robust" in methods:
         synthetic_everything(args.seeds)
+    for note in NOTES:
+        print(f"\n{note}")
     return 0
 
 
