@@ -54,6 +54,7 @@ std::vector<std::int32_t> cut_swapped_fragments(const PointFrames& take, const s
   std::vector<History> hist(count);
   std::int32_t pieces = 0;
   std::vector<Track> tracks;
+  std::vector<std::pair<double, size_t>> by_x;  // (x of the point now, track)
   std::vector<char> cut;
   for (Index t = 0; t < take.frames; ++t) {
     std::int32_t* row = out.data() + t * take.points;
@@ -75,7 +76,9 @@ std::vector<std::int32_t> cut_swapped_fragments(const PointFrames& take, const s
     }
     cut.assign(tracks.size(), 0);
     // By x, so each trajectory looks only at points near where it was heading.
-    std::sort(tracks.begin(), tracks.end(), [](const Track& a, const Track& b) { return a.x.x() < b.x.x(); });
+    by_x.clear();
+    for (size_t k = 0; k < tracks.size(); ++k) by_x.push_back({tracks[k].x.x(), k});
+    std::sort(by_x.begin(), by_x.end());
     for (size_t a = 0; a < tracks.size(); ++a) {
       const Track& ta = tracks[a];
       const double keep_a = (ta.x - ta.pred).squaredNorm();
@@ -84,14 +87,12 @@ std::vector<std::int32_t> cut_swapped_fragments(const PointFrames& take, const s
       // 2 keep_a of its own: only that near is another trajectory's point
       // worth trying.
       const double reach2 = 2.0 * kSwapRatio * keep_a, reach = std::sqrt(reach2);
-      auto first = std::lower_bound(tracks.begin(), tracks.end(), ta.pred.x() - reach,
-                                    [](const Track& tr, double v) { return tr.x.x() < v; });
       size_t b = a;
       double best = reach2;
-      for (auto it = first; it != tracks.end() && it->x.x() <= ta.pred.x() + reach; ++it) {
-        const size_t k = static_cast<size_t>(it - tracks.begin());
-        const double d = (it->x - ta.pred).squaredNorm();
-        if (k != a && d < best) best = d, b = k;
+      for (auto it = std::lower_bound(by_x.begin(), by_x.end(), std::make_pair(ta.pred.x() - reach, size_t{0}));
+           it != by_x.end() && it->first <= ta.pred.x() + reach; ++it) {
+        const double d = (tracks[it->second].x - ta.pred).squaredNorm();
+        if (it->second != a && d < best) best = d, b = it->second;
       }
       if (b == a) continue;
       const Track& tb = tracks[b];
