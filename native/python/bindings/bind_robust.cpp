@@ -36,6 +36,9 @@ void define_robust(py::module_& m) {
                      "Second sweep in the other direction, merged with the first (default True).")
       .def_readwrite("refine_geometry", &RobustParams::refine_geometry,
                      "Measure the subject's own segment geometry after the first sweep (default True).")
+      .def_readwrite("rigid_fragments", &RobustParams::rigid_fragments,
+                     "Before measuring, give a marker left unlabeled (or whose labels do not keep their distances "
+                     "to its mates) the free fragment that keeps them over the take (default True; needs fragments).")
       .def_readwrite("mirror_check", &RobustParams::mirror_check,
                      "Undo exchanges of two markers of a segment that mirror it, from the signs of the tetrahedra "
                      "it spans with the markers around it in the template (default True).")

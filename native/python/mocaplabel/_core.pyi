@@ -105,6 +105,7 @@ class RobustParams:
     reinit_share: float      # re-initialise below this share of markers labeled (0.5)
     backward_pass: bool      # second sweep the other way, merged (True)
     refine_geometry: bool    # measure the subject's geometry between sweeps (True)
+    rigid_fragments: bool    # unlabeled markers take the free fragment that keeps their distances (True)
     mirror_check: bool       # undo exchanges that mirror a segment, by the template's signs (True)
     fragment_vote: bool      # one label per fragment unless it swapped (True)
     min_confidence: float    # drop labels below this confidence (0.0)

@@ -11,6 +11,7 @@
 #include "mocaplabel/robust/fragment_vote.hpp"
 #include "mocaplabel/robust/frame_points.hpp"
 #include "mocaplabel/robust/initialisation.hpp"
+#include "mocaplabel/robust/rigid_fragments.hpp"
 #include "mocaplabel/robust/subject_geometry.hpp"
 #include "mocaplabel/robust/swap_check.hpp"
 #include "mocaplabel/robust/sweep_merge.hpp"
@@ -21,6 +22,11 @@ namespace {
 
 // Labels of the first sweep trusted for measuring the subject.
 constexpr float kGeometryConfidence = 0.5f;
+// A fragment adopted for its distances counts as a confident label (so its
+// lengths are measured), below a clean track's.
+constexpr float kRigidConfidence = 0.6f;
+// Fewest sampled frames a fragment must share with a mate to be adopted.
+constexpr Index kRigidMinFrames = 20;
 
 struct Start {
   Index frame = -1;
@@ -143,6 +149,13 @@ Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const
   if (params.mirror_check) exchange_by_chirality(body, take, first.labels);
 
   if (params.backward_pass && take.frames > 1) {
+    if (params.rigid_fragments) {
+      RigidFragmentOptions rigid;
+      rigid.tolerance = params.length_tolerance * body.height();
+      rigid.min_frames = std::max<Index>(kRigidMinFrames, 2 * params.confirm_frames);
+      rigid.confidence = kRigidConfidence;
+      adopt_rigid_fragments(body, take, fragments, rigid, first.labels, first.confidence);
+    }
     if (params.refine_geometry)
       measure_subject_geometry(body, take, first.labels, first.confidence, kGeometryConfidence);
     std::vector<std::int32_t> labels2(out.labels);

@@ -36,6 +36,10 @@ struct RobustParams {
   // sweep's confident frames before the second sweep (matters when the
   // template is another subject).
   bool refine_geometry = true;
+  // Before measuring, give a marker left unlabeled (or whose labels do not
+  // keep their distances to its mates) the free fragment that keeps them:
+  // learns a one-marker limb of another build (needs fragments).
+  bool rigid_fragments = true;
   // Undo exchanges of two markers of a segment that mirror it (the signs of
   // the tetrahedra it spans with the markers around it, from the template),
   // where the template's distances cannot decide (another subject).

@@ -1,0 +1,247 @@
+#include "mocaplabel/robust/rigid_fragments.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+#include <vector>
+#include <optional>
+
+namespace mocaplabel::robust {
+namespace {
+
+// Frames examined, spread over the take: enough to see a limb swing many
+// times, few enough to stay cheap on hour-long takes.
+constexpr Index kMaxSamples = 2000;
+// A fragment is free when nearly none of it carries a label.
+constexpr double kFreeShare = 0.9;
+// Adult segment lengths differ by up to about a third between builds; a
+// distance beyond twice or below half the template's is another body part.
+constexpr double kMinRatio = 0.5, kMaxRatio = 2.0;
+// Passes over the markers: an adoption frees a point another marker may want.
+constexpr int kPasses = 4;
+
+struct Sample {
+  Index k;     // index into the sampled frames
+  Index slot;  // slot of the point in that frame
+};
+
+enum class Keeps : char { unjudged, yes, no };
+
+// How one set of a marker's samples keeps its distances to its mates.
+struct Judgement {
+  std::vector<Keeps> mate;  // per neighbour of the marker (BodyModel::neighbours order)
+  int keeps = 0;            // mates whose distance stays within the tolerance
+  int breaks = 0;           // mates whose distance does not
+  bool in_range = true;     // every judged distance within the template's plausible range
+  Index frames = 0;         // samples shared with judged mates, summed
+  double worst = 0.0;       // largest 90th-percentile deviation among the judged mates
+  double misfit = 0.0;      // mean |log(median / template length)| over the judged mates
+};
+
+class RigidFragments {
+ public:
+  RigidFragments(const BodyModel& body, const PointFrames& take, const std::int32_t* fragments,
+                 const RigidFragmentOptions& options, std::int32_t* labels, float* confidence)
+      : body_(body), take_(take), fragments_(fragments), opt_(options), labels_(labels), conf_(confidence) {
+    const Index stride = std::max<Index>(1, take.frames / kMaxSamples);
+    for (Index f = 0; f < take.frames; f += stride) frames_.push_back(f);
+    slot_of_.assign(frames_.size() * static_cast<size_t>(body.marker_count()), -1);
+    for (size_t k = 0; k < frames_.size(); ++k)
+      for (Index s = 0; s < take.points; ++s) {
+        const Index c = frames_[k] * take.points + s;
+        if (labels[c] >= 0 && take.present(frames_[k], s)) slot(static_cast<Index>(k), labels[c]) = s;
+        if (fragments[c] >= 0 && take.present(frames_[k], s)) ids_.push_back(fragments[c]);
+      }
+    depth_.assign(static_cast<size_t>(body.marker_count()), 0);
+    const auto& sets = body.fit_sets();
+    std::vector<int> set_depth(sets.size(), 0);
+    for (size_t i = 0; i < sets.size(); ++i) {  // parent-first: a parent's depth is known
+      if (static_cast<int>(sets[i].markers.size()) == sets[i].own) continue;
+      const int parent = body.fit_set_of_marker()[static_cast<size_t>(sets[i].markers.back())];
+      if (parent >= 0) set_depth[i] = set_depth[static_cast<size_t>(parent)] + 1;
+    }
+    for (int m = 0; m < body.marker_count(); ++m) {
+      const int f = body.fit_set_of_marker()[static_cast<size_t>(m)];
+      if (f >= 0) depth_[static_cast<size_t>(m)] = set_depth[static_cast<size_t>(f)];
+    }
+    std::sort(ids_.begin(), ids_.end());
+    ids_.erase(std::unique(ids_.begin(), ids_.end()), ids_.end());
+    samples_.assign(ids_.size(), {});
+    for (size_t k = 0; k < frames_.size(); ++k)
+      for (Index s = 0; s < take.points; ++s) {
+        const std::int32_t id = fragments[frames_[k] * take.points + s];
+        if (id >= 0 && take.present(frames_[k], s)) samples_[index_of(id)].push_back({static_cast<Index>(k), s});
+      }
+  }
+
+  int run() {
+    const int n_markers = body_.marker_count();
+    // Best first over all markers: parent segments first (a limb's marker is
+    // judged by its distance to the marker at its joint, so that one must be
+    // right first: an elbow on a torso point makes the true elbow look like a
+    // wrist), then the closest fit to the template's lengths (a fragment
+    // that fits one marker closely goes to it before a marker of another
+    // segment takes it).
+    // Each adoption makes a free fragment labeled but may free the one the
+    // marker had: the bound keeps two markers from trading points forever.
+    const int most = kPasses * n_markers;
+    int adopted = 0;
+    while (adopted < most) {
+      int pick = -1;
+      std::optional<Choice> best;
+      for (int m = 0; m < n_markers; ++m) {
+        auto c = best_fragment(m);
+        if (!c) continue;
+        const bool first = !best || depth_[static_cast<size_t>(m)] < depth_[static_cast<size_t>(pick)] ||
+                           (depth_[static_cast<size_t>(m)] == depth_[static_cast<size_t>(pick)] &&
+                            c->judgement.misfit < best->judgement.misfit);
+        if (first) best = std::move(c), pick = m;
+      }
+      if (!best) break;
+      take_fragment(pick, ids_[best->fragment]);
+      ++adopted;
+    }
+    return adopted;
+  }
+
+ private:
+  Index& slot(Index k, int m) { return slot_of_[static_cast<size_t>(k) * static_cast<size_t>(body_.marker_count()) + static_cast<size_t>(m)]; }
+  size_t index_of(std::int32_t id) const {
+    return static_cast<size_t>(std::lower_bound(ids_.begin(), ids_.end(), id) - ids_.begin());
+  }
+  std::int32_t label_at(const Sample& x) const { return labels_[frames_[static_cast<size_t>(x.k)] * take_.points + x.slot]; }
+
+  // 90th percentile of the distances' deviation from their median, and the median.
+  static std::pair<double, double> spread(std::vector<double>& d) {
+    auto mid = d.begin() + static_cast<long>(d.size() / 2);
+    std::nth_element(d.begin(), mid, d.end());
+    const double median = *mid;
+    for (double& x : d) x = std::abs(x - median);
+    auto p90 = d.begin() + static_cast<long>(d.size() * 9 / 10);
+    std::nth_element(d.begin(), p90, d.end());
+    return {median, *p90};
+  }
+
+  Judgement judge(int m, const std::vector<Sample>& at) {
+    Judgement j;
+    const auto& mates = body_.neighbours()[static_cast<size_t>(m)];
+    j.mate.assign(mates.size(), Keeps::unjudged);
+    std::vector<double> d;
+    for (size_t i = 0; i < mates.size(); ++i) {
+      const Neighbour& n = mates[i];
+      d.clear();
+      for (const Sample& x : at) {
+        const Index s = slot(x.k, n.marker);
+        if (s < 0 || s == x.slot) continue;
+        const Index f = frames_[static_cast<size_t>(x.k)];
+        d.push_back((take_.at(f, x.slot) - take_.at(f, s)).norm());
+      }
+      if (static_cast<Index>(d.size()) < opt_.min_frames) continue;
+      const Index shared = static_cast<Index>(d.size());
+      const auto [median, p90] = spread(d);
+      j.frames += shared;
+      j.worst = std::max(j.worst, p90);
+      const bool keeps = p90 <= opt_.tolerance;
+      j.mate[i] = keeps ? Keeps::yes : Keeps::no;
+      ++(keeps ? j.keeps : j.breaks);
+      if (median < kMinRatio * n.length || median > kMaxRatio * n.length) j.in_range = false;
+      j.misfit += std::abs(std::log(std::max(median, 1e-9) / std::max(n.length, 1e-9)));
+    }
+    if (j.keeps + j.breaks > 0) j.misfit /= j.keeps + j.breaks;
+    return j;
+  }
+
+  // Whether the candidate's samples (free points of one fragment) are a
+  // better marker m than m's labels in the same frames: where m is labeled
+  // there, its labels must break a distance the candidate keeps, and the
+  // candidate must keep every distance they keep (a correct marker whose
+  // distance across a joint varies must not lose its labels to a point of
+  // its own segment); where m is unlabeled, the candidate must keep at least
+  // one distance and break none.
+  bool better_than_labels(int m, const std::vector<Sample>& candidate, const Judgement& j,
+                          std::vector<Sample>& now) {
+    now.clear();
+    for (const Sample& x : candidate) {
+      const Index s = slot(x.k, m);
+      if (s >= 0) now.push_back({x.k, s});
+    }
+    if (static_cast<Index>(now.size()) < opt_.min_frames) return true;
+    const Judgement current = judge(m, now);
+    bool fixes = false;
+    for (size_t i = 0; i < j.mate.size(); ++i) {
+      if (current.mate[i] == Keeps::yes && j.mate[i] != Keeps::yes) return false;
+      if (current.mate[i] == Keeps::no && j.mate[i] == Keeps::yes) fixes = true;
+    }
+    return fixes;
+  }
+
+  struct Choice {
+    size_t fragment;
+    Judgement judgement;
+  };
+
+  // The free fragment that would be the best marker m (closest to the
+  // template's lengths among those that keep their distances), if any.
+  std::optional<Choice> best_fragment(int m) {
+    std::optional<Choice> best;
+    std::vector<Sample> free, now;
+    for (size_t i = 0; i < ids_.size(); ++i) {
+      const auto& all = samples_[i];
+      if (static_cast<Index>(all.size()) < opt_.min_frames) continue;
+      free.clear();
+      for (const Sample& x : all)
+        if (label_at(x) < 0) free.push_back(x);
+      if (static_cast<double>(free.size()) < kFreeShare * static_cast<double>(all.size())) continue;
+      Judgement j = judge(m, free);
+      if (j.keeps == 0 || j.breaks > 0 || !j.in_range) continue;
+      if (best && j.misfit >= best->judgement.misfit) continue;
+      if (!better_than_labels(m, free, j, now)) continue;
+      best = Choice{i, std::move(j)};
+    }
+    return best;
+  }
+
+  // Marker m on every free point of fragment `id`, and off any other point
+  // in those frames.
+  void take_fragment(int m, std::int32_t id) {
+    for (Index f = 0; f < take_.frames; ++f) {
+      Index mine = -1;
+      const Index row = f * take_.points;
+      for (Index s = 0; s < take_.points; ++s)
+        if (fragments_[row + s] == id && labels_[row + s] < 0 && take_.present(f, s)) mine = s;
+      if (mine < 0) continue;
+      for (Index s = 0; s < take_.points; ++s)
+        if (labels_[row + s] == m) labels_[row + s] = -1, conf_[row + s] = 0.0f;
+      labels_[row + mine] = m;
+      conf_[row + mine] = opt_.confidence;
+    }
+    for (size_t k = 0; k < frames_.size(); ++k) {
+      Index& s = slot(static_cast<Index>(k), m);
+      s = -1;
+      for (Index p = 0; p < take_.points; ++p)
+        if (labels_[frames_[k] * take_.points + p] == m) s = p;
+    }
+  }
+
+  const BodyModel& body_;
+  const PointFrames& take_;
+  const std::int32_t* fragments_;
+  const RigidFragmentOptions& opt_;
+  std::int32_t* labels_;
+  float* conf_;
+  std::vector<Index> frames_;
+  std::vector<int> depth_;       // per marker: its segment's depth below the root
+  std::vector<Index> slot_of_;  // (sampled frame, marker) -> slot or -1
+  std::vector<std::int32_t> ids_;  // fragment ids seen in the sampled frames, sorted
+  std::vector<std::vector<Sample>> samples_;  // per fragment: its sampled points
+};
+
+}  // namespace
+
+int adopt_rigid_fragments(const BodyModel& body, const PointFrames& take, const std::int32_t* fragments,
+                          const RigidFragmentOptions& options, std::int32_t* labels, float* confidence) {
+  if (!fragments || take.frames == 0 || take.points == 0) return 0;
+  return RigidFragments(body, take, fragments, options, labels, confidence).run();
+}
+
+}  // namespace mocaplabel::robust
