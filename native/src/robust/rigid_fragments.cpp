@@ -98,7 +98,9 @@ class RigidFragments {
         if (first) best = std::move(c), pick = m;
       }
       if (!best) break;
-      take_fragment(pick, ids_[best->fragment]);
+      const int mate = exchange_mate(pick, best->free);
+      if (mate >= 0) exchange_through(pick, mate, ids_[best->fragment]);
+      else take_fragment(pick, ids_[best->fragment]);
       ++adopted;
     }
     return adopted;
@@ -178,6 +180,7 @@ class RigidFragments {
   struct Choice {
     size_t fragment;
     Judgement judgement;
+    std::vector<Sample> free;  // the fragment's free samples
   };
 
   // The free fragment that would be the best marker m (closest to the
@@ -196,9 +199,84 @@ class RigidFragments {
       if (j.keeps == 0 || j.breaks > 0 || !j.in_range) continue;
       if (best && j.misfit >= best->judgement.misfit) continue;
       if (!better_than_labels(m, free, j, now)) continue;
-      best = Choice{i, std::move(j)};
+      best = Choice{i, std::move(j), free};
     }
     return best;
+  }
+
+  static double total_misfit(const Judgement& a, const Judgement& b) {
+    const int n = a.keeps + a.breaks + b.keeps + b.breaks;
+    return n == 0 ? 0.0 : (a.misfit * (a.keeps + a.breaks) + b.misfit * (b.keeps + b.breaks)) / n;
+  }
+
+  // When marker m is about to take the free fragment X, a mate n of m may be
+  // the marker X belongs to, with m's own point under n's label (a foot's
+  // labels turned round: the heel point carrying the ankle's label, which
+  // keeps its distances up the shank as well as the ankle point would).
+  // Returns the mate whose exchange fits better: n on X and m on n's point,
+  // when both then keep every distance they are judged on and the pair fits
+  // the template's lengths closer than m on X beside n where it is; else -1.
+  int exchange_mate(int m, const std::vector<Sample>& x) {
+    int best = -1;
+    double best_gain = 0.0;
+    std::vector<Sample> y;
+    std::vector<std::pair<Index, Index>> saved;  // (slot of m, slot of n) per sample of x
+    std::vector<int> seen;
+    for (const Neighbour& nb : body_.neighbours()[static_cast<size_t>(m)]) {
+      const int n = nb.marker;
+      if (std::find(seen.begin(), seen.end(), n) != seen.end()) continue;
+      seen.push_back(n);
+      y.clear();
+      for (const Sample& p : x) {
+        const Index s = slot(p.k, n);
+        if (s >= 0 && s != p.slot) y.push_back({p.k, s});
+      }
+      if (static_cast<Index>(y.size()) < opt_.min_frames) continue;
+      saved.clear();
+      for (const Sample& p : x) saved.push_back({slot(p.k, m), slot(p.k, n)});
+      for (const Sample& p : x) slot(p.k, m) = p.slot;  // m on X, n where it is
+      const Judgement keep_m = judge(m, x), keep_n = judge(n, y);
+      for (const Sample& p : x) slot(p.k, m) = -1, slot(p.k, n) = p.slot;  // n on X ...
+      for (const Sample& q : y) slot(q.k, m) = q.slot;                      // ... m on n's point
+      const Judgement swap_n = judge(n, x), swap_m = judge(m, y);
+      for (size_t i = 0; i < x.size(); ++i) slot(x[i].k, m) = saved[i].first, slot(x[i].k, n) = saved[i].second;
+      const bool swap_keeps = swap_n.keeps > 0 && swap_m.keeps > 0 && swap_n.breaks == 0 && swap_m.breaks == 0 &&
+                              swap_n.in_range && swap_m.in_range;
+      if (!swap_keeps) continue;
+      const double gain = keep_n.breaks > 0 ? 1.0 : total_misfit(keep_m, keep_n) - total_misfit(swap_m, swap_n);
+      if (gain > best_gain) best_gain = gain, best = n;
+    }
+    return best;
+  }
+
+  // The exchange exchange_mate found: in every frame of fragment `id`, mate
+  // n takes its free point and m takes the point n had.
+  void exchange_through(int m, int n, std::int32_t id) {
+    for (Index f = 0; f < take_.frames; ++f) {
+      Index mine = -1, theirs = -1;
+      const Index row = f * take_.points;
+      for (Index s = 0; s < take_.points; ++s) {
+        if (fragments_[row + s] == id && labels_[row + s] < 0 && take_.present(f, s)) mine = s;
+        if (labels_[row + s] == n) theirs = s;
+      }
+      if (mine < 0) continue;
+      for (Index s = 0; s < take_.points; ++s)
+        if (labels_[row + s] == m) labels_[row + s] = -1, conf_[row + s] = 0.0f;
+      labels_[row + mine] = n;
+      conf_[row + mine] = opt_.confidence;
+      if (theirs >= 0) labels_[row + theirs] = m, conf_[row + theirs] = opt_.confidence;
+    }
+    resample(m);
+    resample(n);
+  }
+
+  void resample(int m) {
+    for (size_t k = 0; k < frames_.size(); ++k) {
+      Index& s = slot(static_cast<Index>(k), m);
+      s = -1;
+      for (Index p = 0; p < take_.points; ++p)
+        if (labels_[frames_[k] * take_.points + p] == m) s = p;
+    }
   }
 
   // Marker m on every free point of fragment `id`, and off any other point
@@ -215,12 +293,7 @@ class RigidFragments {
       labels_[row + mine] = m;
       conf_[row + mine] = opt_.confidence;
     }
-    for (size_t k = 0; k < frames_.size(); ++k) {
-      Index& s = slot(static_cast<Index>(k), m);
-      s = -1;
-      for (Index p = 0; p < take_.points; ++p)
-        if (labels_[frames_[k] * take_.points + p] == m) s = p;
-    }
+    resample(m);
   }
 
   const BodyModel& body_;

@@ -1,0 +1,120 @@
+// Learning markers from fragments that keep their distances (rigid_fragments)
+// on a pelvis with one leg: a shank (one marker and the ankle) swinging about
+// the hip and a foot (heel, toe) fixed to it, so the heel keeps its distances
+// up the shank as well as the ankle does.
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "mocaplabel/robust/body_model.hpp"
+#include "mocaplabel/robust/rigid_fragments.hpp"
+
+namespace mocaplabel::robust {
+namespace {
+
+enum Marker { p1, p2, p3, s1, ank, heel, toe, kMarkers };
+constexpr Index kFrames = 120;
+constexpr Index kSlots = kMarkers + 1;  // one slot per marker and one for a stray point
+
+SkeletonModel leg() {
+  MarkerSet set("leg", {"pelvis", "shank", "foot"}, {-1, 0, 1}, {"p1", "p2", "p3", "s1", "ank", "heel", "toe"},
+                {0, 0, 0, 1, 1, 2, 2});
+  Positions rest(kMarkers, 3);
+  rest << 0.1, 0.05, 1.0, -0.1, 0.05, 1.0, 0.0, -0.1, 1.05,  // pelvis
+      0.1, 0.03, 0.6, 0.12, 0.0, 0.1,                         // shank
+      0.1, -0.07, 0.05, 0.1, 0.15, 0.03;                      // foot
+  return SkeletonModel(set, rest);
+}
+
+struct Take {
+  std::vector<float> xyz;
+  std::vector<std::int32_t> fragments;
+  std::vector<std::int32_t> labels;
+  std::vector<float> confidence;
+  PointFrames view() const { return {xyz.data(), kFrames, kSlots}; }
+};
+
+// The leg swings about an axis through p1 (so every distance to p1 stays
+// too) while the body turns and walks; slot = marker, fragment = slot. The
+// stray slot holds a point riding 4 cm beside the ankle for 12 frames.
+Take walking(const SkeletonModel& model) {
+  Take t;
+  t.xyz.assign(static_cast<size_t>(kFrames * kSlots * 3), std::nanf(""));
+  t.fragments.assign(static_cast<size_t>(kFrames * kSlots), -1);
+  const Eigen::Vector3d hip = model.rest().row(p1).transpose();
+  for (Index f = 0; f < kFrames; ++f) {
+    const double phase = 0.1 * static_cast<double>(f);
+    const Eigen::Matrix3d swing = Eigen::AngleAxisd(0.6 * std::sin(phase), Eigen::Vector3d::UnitX()).toRotationMatrix();
+    const Eigen::Matrix3d turn = Eigen::AngleAxisd(0.01 * static_cast<double>(f), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Vector3d walk(0.0, 0.02 * static_cast<double>(f), 0.0);
+    for (int m = 0; m < kMarkers; ++m) {
+      Eigen::Vector3d x = model.rest().row(m).transpose();
+      if (m >= s1) x = hip + swing * (x - hip);
+      x = turn * x + walk;
+      for (int k = 0; k < 3; ++k) t.xyz[static_cast<size_t>((f * kSlots + m) * 3 + k)] = static_cast<float>(x[k]);
+      t.fragments[static_cast<size_t>(f * kSlots + m)] = m;
+    }
+    if (f >= 50 && f < 62) {
+      for (int k = 0; k < 3; ++k) {
+        const float a = t.xyz[static_cast<size_t>((f * kSlots + ank) * 3 + k)];
+        t.xyz[static_cast<size_t>((f * kSlots + kMarkers) * 3 + k)] = a + (k == 1 ? 0.04f : 0.0f);
+      }
+      t.fragments[static_cast<size_t>(f * kSlots + kMarkers)] = 100;
+    }
+  }
+  t.labels.assign(static_cast<size_t>(kFrames * kSlots), -1);
+  t.confidence.assign(static_cast<size_t>(kFrames * kSlots), 0.0f);
+  for (Index f = 0; f < kFrames; ++f)
+    for (int m = 0; m < kMarkers; ++m) t.labels[static_cast<size_t>(f * kSlots + m)] = m;
+  std::fill(t.confidence.begin(), t.confidence.end(), 1.0f);
+  return t;
+}
+
+int adopt(const BodyModel& body, Take& t) {
+  RigidFragmentOptions options;
+  options.tolerance = 0.012 * body.height();
+  const PointFrames view = t.view();
+  return adopt_rigid_fragments(body, view, t.fragments.data(), options, t.labels.data(), t.confidence.data());
+}
+
+TEST(RobustRigidFragments, RightLabelsAndAShortStrayPointAreLeftAlone) {
+  const SkeletonModel model = leg();
+  const BodyModel body(model);
+  Take t = walking(model);
+  const auto before = t.labels;
+  EXPECT_EQ(adopt(body, t), 0);
+  EXPECT_EQ(t.labels, before);
+}
+
+TEST(RobustRigidFragments, AnUnlabeledMarkerTakesItsFreeFragment) {
+  const SkeletonModel model = leg();
+  const BodyModel body(model);
+  Take t = walking(model);
+  for (Index f = 0; f < kFrames; ++f) t.labels[static_cast<size_t>(f * kSlots + toe)] = -1;
+  EXPECT_EQ(adopt(body, t), 1);
+  for (Index f = 0; f < kFrames; ++f) EXPECT_EQ(t.labels[static_cast<size_t>(f * kSlots + toe)], toe) << f;
+}
+
+// The ankle's label on the heel point keeps its distances up the shank, the
+// heel is unlabeled and the ankle point free: the heel must not take the
+// ankle point (the three labels stay turned round); the exchange puts both right.
+TEST(RobustRigidFragments, ALabelOnItsMatesPointIsExchangedBack) {
+  const SkeletonModel model = leg();
+  const BodyModel body(model);
+  Take t = walking(model);
+  for (Index f = 0; f < kFrames; ++f) {
+    t.labels[static_cast<size_t>(f * kSlots + heel)] = ank;
+    t.labels[static_cast<size_t>(f * kSlots + ank)] = -1;
+  }
+  EXPECT_EQ(adopt(body, t), 1);
+  for (Index f = 0; f < kFrames; ++f) {
+    EXPECT_EQ(t.labels[static_cast<size_t>(f * kSlots + ank)], ank) << f;
+    EXPECT_EQ(t.labels[static_cast<size_t>(f * kSlots + heel)], heel) << f;
+  }
+}
+
+}  // namespace
+}  // namespace mocaplabel::robust
