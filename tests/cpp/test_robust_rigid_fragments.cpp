@@ -19,13 +19,16 @@ enum Marker { p1, p2, p3, s1, ank, heel, toe, kMarkers };
 constexpr Index kFrames = 120;
 constexpr Index kSlots = kMarkers + 1;  // one slot per marker and one for a stray point
 
-SkeletonModel leg() {
+// back_lift raises p3 on the template only: a marker the template places
+// elsewhere on the segment than the subject wears it.
+SkeletonModel leg(double back_lift = 0.0) {
   MarkerSet set("leg", {"pelvis", "shank", "foot"}, {-1, 0, 1}, {"p1", "p2", "p3", "s1", "ank", "heel", "toe"},
                 {0, 0, 0, 1, 1, 2, 2});
   Positions rest(kMarkers, 3);
   rest << 0.1, 0.05, 1.0, -0.1, 0.05, 1.0, 0.0, -0.1, 1.05,  // pelvis
       0.1, 0.03, 0.6, 0.12, 0.0, 0.1,                         // shank
       0.1, -0.07, 0.05, 0.1, 0.15, 0.03;                      // foot
+  rest(p3, 2) += back_lift;
   return SkeletonModel(set, rest);
 }
 
@@ -114,6 +117,17 @@ TEST(RobustRigidFragments, ALabelOnItsMatesPointIsExchangedBack) {
     EXPECT_EQ(t.labels[static_cast<size_t>(f * kSlots + ank)], ank) << f;
     EXPECT_EQ(t.labels[static_cast<size_t>(f * kSlots + heel)], heel) << f;
   }
+}
+
+// p3 sits 45 cm higher on the template, so its distances to p1 and p2 are a
+// third of the template's; its point is free and moves rigidly with them.
+TEST(RobustRigidFragments, AMarkerPlacedElsewhereTakesThePointThatMovesWithItsSegment) {
+  const SkeletonModel subject = leg(), templ = leg(0.45);
+  const BodyModel body(templ);
+  Take t = walking(subject);
+  for (Index f = 0; f < kFrames; ++f) t.labels[static_cast<size_t>(f * kSlots + p3)] = -1;
+  EXPECT_EQ(adopt(body, t), 1);
+  for (Index f = 0; f < kFrames; ++f) EXPECT_EQ(t.labels[static_cast<size_t>(f * kSlots + p3)], p3) << f;
 }
 
 }  // namespace

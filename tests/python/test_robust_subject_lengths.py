@@ -1,6 +1,7 @@
 """The robust labeler learns the subject's own limb lengths from the take when the template is
 another build: a one-marker forearm 30 % shorter in the template, beside a torso marker the
-template places elsewhere (so its point is free), as with the MAC walker labeled from the jumper."""
+template places elsewhere (so its point is free), as with the MAC walker labeled from the jumper.
+Without fragments (no trajectories to measure) nothing changes."""
 
 import numpy as np
 import pytest
@@ -50,9 +51,12 @@ def test_a_one_marker_forearm_of_another_build_is_learned(seed):
     # the free back point; with it both wrists are right throughout.
     assert np.all(before.per_marker[wrists] < 0.5), before.per_marker[wrists]
     assert np.all(after.per_marker[wrists] >= 0.99), after.per_marker[wrists]
-    # No wrist label lands on the back point.
+    # No wrist label lands on the back point, and the back marker, placed elsewhere on the
+    # template, is found on the point that moves rigidly with the torso: the whole take is right.
     back = raw.truth_labels == kept.index("RBAK")
     assert not np.isin(lab.labels[back], wrists).any()
+    assert after.per_marker[kept.index("RBAK")] >= 0.99, after.per_marker
+    assert after.marker_accuracy >= 0.995, after.summary()
 
 
 def test_without_fragments_nothing_is_adopted():

@@ -33,6 +33,9 @@ struct Judgement {
   int keeps = 0;            // mates whose distance stays within the tolerance
   int breaks = 0;           // mates whose distance does not
   bool in_range = true;     // every judged distance within the template's plausible range
+  int own_keeps = 0;        // of the keeps: mates on the marker's own segment
+  int own_breaks = 0;       // of the breaks: mates on the marker's own segment
+  bool own_within = true;   // every judged own-segment distance within the segment's plausible size
   Index frames = 0;         // samples shared with judged mates, summed
   double worst = 0.0;       // largest 90th-percentile deviation among the judged mates
   double misfit = 0.0;      // mean |log(median / template length)| over the judged mates
@@ -53,6 +56,7 @@ class RigidFragments {
         if (fragments[c] >= 0 && take.present(frames_[k], s)) ids_.push_back(fragments[c]);
       }
     depth_.assign(static_cast<size_t>(body.marker_count()), 0);
+    extent_.assign(static_cast<size_t>(body.marker_count()), 0.0);
     const auto& sets = body.fit_sets();
     std::vector<int> set_depth(sets.size(), 0);
     for (size_t i = 0; i < sets.size(); ++i) {  // parent-first: a parent's depth is known
@@ -62,7 +66,10 @@ class RigidFragments {
     }
     for (int m = 0; m < body.marker_count(); ++m) {
       const int f = body.fit_set_of_marker()[static_cast<size_t>(m)];
-      if (f >= 0) depth_[static_cast<size_t>(m)] = set_depth[static_cast<size_t>(f)];
+      if (f < 0) continue;
+      depth_[static_cast<size_t>(m)] = set_depth[static_cast<size_t>(f)];
+      const auto& set = sets[static_cast<size_t>(f)];
+      extent_[static_cast<size_t>(m)] = set.lengths.topLeftCorner(set.own, set.own).maxCoeff();
     }
     std::sort(ids_.begin(), ids_.end());
     ids_.erase(std::unique(ids_.begin(), ids_.end()), ids_.end());
@@ -89,13 +96,18 @@ class RigidFragments {
     while (adopted < most) {
       int pick = -1;
       std::optional<Choice> best;
-      for (int m = 0; m < n_markers; ++m) {
-        auto c = best_fragment(m);
-        if (!c) continue;
-        const bool first = !best || depth_[static_cast<size_t>(m)] < depth_[static_cast<size_t>(pick)] ||
-                           (depth_[static_cast<size_t>(m)] == depth_[static_cast<size_t>(pick)] &&
-                            c->judgement.misfit < best->judgement.misfit);
-        if (first) best = std::move(c), pick = m;
+      // Markers placed elsewhere than on the template come last, once every
+      // marker the template's lengths can find has its point.
+      for (bool off_template : {false, true}) {
+        for (int m = 0; m < n_markers; ++m) {
+          auto c = best_fragment(m, off_template);
+          if (!c) continue;
+          const bool first = !best || depth_[static_cast<size_t>(m)] < depth_[static_cast<size_t>(pick)] ||
+                             (depth_[static_cast<size_t>(m)] == depth_[static_cast<size_t>(pick)] &&
+                              c->judgement.misfit < best->judgement.misfit);
+          if (first) best = std::move(c), pick = m;
+        }
+        if (best) break;
       }
       if (!best) break;
       const int mate = exchange_mate(pick, best->free);
@@ -147,6 +159,10 @@ class RigidFragments {
       j.mate[i] = keeps ? Keeps::yes : Keeps::no;
       ++(keeps ? j.keeps : j.breaks);
       if (median < kMinRatio * n.length || median > kMaxRatio * n.length) j.in_range = false;
+      if (!n.across_joint) {
+        ++(keeps ? j.own_keeps : j.own_breaks);
+        if (median > kMaxRatio * extent_[static_cast<size_t>(m)]) j.own_within = false;
+      }
       j.misfit += std::abs(std::log(std::max(median, 1e-9) / std::max(n.length, 1e-9)));
     }
     if (j.keeps + j.breaks > 0) j.misfit /= j.keeps + j.breaks;
@@ -177,6 +193,13 @@ class RigidFragments {
     return fixes;
   }
 
+  // Whether marker m has (almost) no label in the frames of these samples.
+  bool lacking(int m, const std::vector<Sample>& at) {
+    Index labeled = 0;
+    for (const Sample& x : at) labeled += slot(x.k, m) >= 0 ? 1 : 0;
+    return labeled < opt_.min_frames;
+  }
+
   struct Choice {
     size_t fragment;
     Judgement judgement;
@@ -185,7 +208,7 @@ class RigidFragments {
 
   // The free fragment that would be the best marker m (closest to the
   // template's lengths among those that keep their distances), if any.
-  std::optional<Choice> best_fragment(int m) {
+  std::optional<Choice> best_fragment(int m, bool off_template) {
     std::optional<Choice> best;
     std::vector<Sample> free, now;
     for (size_t i = 0; i < ids_.size(); ++i) {
@@ -196,7 +219,14 @@ class RigidFragments {
         if (label_at(x) < 0) free.push_back(x);
       if (static_cast<double>(free.size()) < kFreeShare * static_cast<double>(all.size())) continue;
       Judgement j = judge(m, free);
-      if (j.keeps == 0 || j.breaks > 0 || !j.in_range) continue;
+      const bool keeps_all = j.keeps > 0 && j.breaks == 0 && j.in_range;
+      // A marker the subject wears elsewhere on the segment than the
+      // template's (an offset marker on the back) fits none of the
+      // template's distances, but its point still moves rigidly with two or
+      // more markers of its segment: where the marker has no label at all,
+      // that is enough (a limb's distance across a joint may then break).
+      const bool on_segment = off_template && j.own_keeps >= 2 && j.own_breaks == 0 && j.own_within && lacking(m, free);
+      if (!keeps_all && !on_segment) continue;
       if (best && j.misfit >= best->judgement.misfit) continue;
       if (!better_than_labels(m, free, j, now)) continue;
       best = Choice{i, std::move(j), free};
@@ -304,6 +334,7 @@ class RigidFragments {
   float* conf_;
   std::vector<Index> frames_;
   std::vector<int> depth_;       // per marker: its segment's depth below the root
+  std::vector<double> extent_;   // per marker: largest distance between its segment's markers
   std::vector<Index> slot_of_;  // (sampled frame, marker) -> slot or -1
   std::vector<std::int32_t> ids_;  // fragment ids seen in the sampled frames, sorted
   std::vector<std::vector<Sample>> samples_;  // per fragment: its sampled points
