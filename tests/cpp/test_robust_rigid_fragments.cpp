@@ -41,21 +41,22 @@ struct Take {
 };
 
 // The leg swings about an axis through p1 (so every distance to p1 stays
-// too) while the body turns and walks; slot = marker, fragment = slot. The
-// stray slot holds a point riding 4 cm beside the ankle for 12 frames.
-Take walking(const SkeletonModel& model) {
+// too) by up to `swing` radians while the body turns and walks; slot =
+// marker, fragment = slot. The stray slot holds a point riding 4 cm beside
+// the ankle for 12 frames.
+Take walking(const SkeletonModel& model, double swing = 0.6) {
   Take t;
   t.xyz.assign(static_cast<size_t>(kFrames * kSlots * 3), std::nanf(""));
   t.fragments.assign(static_cast<size_t>(kFrames * kSlots), -1);
   const Eigen::Vector3d hip = model.rest().row(p1).transpose();
   for (Index f = 0; f < kFrames; ++f) {
     const double phase = 0.1 * static_cast<double>(f);
-    const Eigen::Matrix3d swing = Eigen::AngleAxisd(0.6 * std::sin(phase), Eigen::Vector3d::UnitX()).toRotationMatrix();
+    const Eigen::Matrix3d bend = Eigen::AngleAxisd(swing * std::sin(phase), Eigen::Vector3d::UnitX()).toRotationMatrix();
     const Eigen::Matrix3d turn = Eigen::AngleAxisd(0.01 * static_cast<double>(f), Eigen::Vector3d::UnitZ()).toRotationMatrix();
     const Eigen::Vector3d walk(0.0, 0.02 * static_cast<double>(f), 0.0);
     for (int m = 0; m < kMarkers; ++m) {
       Eigen::Vector3d x = model.rest().row(m).transpose();
-      if (m >= s1) x = hip + swing * (x - hip);
+      if (m >= s1) x = hip + bend * (x - hip);
       x = turn * x + walk;
       for (int k = 0; k < 3; ++k) t.xyz[static_cast<size_t>((f * kSlots + m) * 3 + k)] = static_cast<float>(x[k]);
       t.fragments[static_cast<size_t>(f * kSlots + m)] = m;
@@ -128,6 +129,24 @@ TEST(RobustRigidFragments, AMarkerPlacedElsewhereTakesThePointThatMovesWithItsSe
   for (Index f = 0; f < kFrames; ++f) t.labels[static_cast<size_t>(f * kSlots + p3)] = -1;
   EXPECT_EQ(adopt(body, t), 1);
   for (Index f = 0; f < kFrames; ++f) EXPECT_EQ(t.labels[static_cast<size_t>(f * kSlots + p3)], p3) << f;
+}
+
+// The leg held still against the pelvis: the toe's label on the p3 point
+// keeps every distance, so nothing breaks; p3 has no label and the toe point
+// is free. Moving the toe to its own point frees p3's.
+TEST(RobustRigidFragments, AMarkerOnAnotherMarkersPointMovesToItsOwnFreeFragment) {
+  const SkeletonModel model = leg();
+  const BodyModel body(model);
+  Take t = walking(model, 0.0);
+  for (Index f = 0; f < kFrames; ++f) {
+    t.labels[static_cast<size_t>(f * kSlots + p3)] = toe;
+    t.labels[static_cast<size_t>(f * kSlots + toe)] = -1;
+  }
+  EXPECT_EQ(adopt(body, t), 1);
+  for (Index f = 0; f < kFrames; ++f) {
+    EXPECT_EQ(t.labels[static_cast<size_t>(f * kSlots + p3)], p3) << f;
+    EXPECT_EQ(t.labels[static_cast<size_t>(f * kSlots + toe)], toe) << f;
+  }
 }
 
 }  // namespace

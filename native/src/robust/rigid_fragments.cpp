@@ -109,7 +109,11 @@ class RigidFragments {
         }
         if (best) break;
       }
-      if (!best) break;
+      if (!best) {
+        if (!displace_one()) break;
+        ++adopted;
+        continue;
+      }
       const int mate = exchange_mate(pick, best->free);
       if (mate >= 0) exchange_through(pick, mate, ids_[best->fragment]);
       else take_fragment(pick, ids_[best->fragment]);
@@ -193,6 +197,68 @@ class RigidFragments {
     return fixes;
   }
 
+  // The judgement of marker m on these samples if it keeps every distance it
+  // is judged on, within the template's range.
+  std::optional<Judgement> fits(int m, const std::vector<Sample>& at, bool off_template) {
+    Judgement j = judge(m, at);
+    const bool keeps_all = j.keeps > 0 && j.breaks == 0 && j.in_range;
+    // A marker the subject wears elsewhere on the segment than the
+    // template's (an offset marker on the back) fits none of the template's
+    // distances, but its point still moves rigidly with two or more markers
+    // of its segment: where the marker has no label at all, that is enough
+    // (a limb's distance across a joint may then break).
+    const bool on_segment = off_template && j.own_keeps >= 2 && j.own_breaks == 0 && j.own_within && lacking(m, at);
+    if (!keeps_all && !on_segment) return std::nullopt;
+    return j;
+  }
+
+  // Last: a marker with no label whose point another marker n holds, where
+  // n keeps its distances there too (an arm held still beside the torso
+  // point it took) but also has a free fragment of its own that keeps them.
+  // Moving n to that fragment and the marker to the point labels one more
+  // marker with every distance kept; the closest fit to the template's
+  // lengths is done first. Returns whether one was done.
+  bool displace_one() {
+    const int n_markers = body_.marker_count();
+    struct Displacement {
+      int m, n;
+      size_t held, free;
+      double misfit;
+    };
+    std::optional<Displacement> best;
+    std::vector<Sample> held;
+    std::vector<Index> cleared;
+    for (size_t i = 0; i < ids_.size(); ++i) {
+      const auto& all = samples_[i];
+      if (static_cast<Index>(all.size()) < opt_.min_frames) continue;
+      const int n = label_at(all.front());
+      if (n < 0) continue;
+      held.clear();
+      for (const Sample& x : all)
+        if (label_at(x) == n) held.push_back(x);
+      if (static_cast<double>(held.size()) < kFreeShare * static_cast<double>(all.size())) continue;
+      for (int m = 0; m < n_markers; ++m) {
+        if (m == n || !lacking(m, held)) continue;
+        cleared.clear();  // n off this fragment while both are judged
+        for (const Sample& x : held)
+          if (slot(x.k, n) == x.slot) slot(x.k, n) = -1, cleared.push_back(x.k);
+        const auto jm = fits(m, held, true);
+        const auto jn = jm ? best_fragment(n, false) : std::nullopt;
+        for (size_t c = 0; c < cleared.size(); ++c) slot(cleared[c], n) = held[c].slot;
+        if (!jn) continue;
+        const double misfit = jm->misfit + jn->judgement.misfit;
+        if (!best || misfit < best->misfit) best = Displacement{m, n, i, jn->fragment, misfit};
+      }
+    }
+    if (!best) return false;
+    const std::int32_t held_id = ids_[best->held];
+    for (Index c = 0; c < take_.frames * take_.points; ++c)
+      if (fragments_[c] == held_id && labels_[c] == best->n) labels_[c] = -1, conf_[c] = 0.0f;
+    take_fragment(best->n, ids_[best->free]);
+    take_fragment(best->m, held_id);
+    return true;
+  }
+
   // Whether marker m has (almost) no label in the frames of these samples.
   bool lacking(int m, const std::vector<Sample>& at) {
     Index labeled = 0;
@@ -218,18 +284,10 @@ class RigidFragments {
       for (const Sample& x : all)
         if (label_at(x) < 0) free.push_back(x);
       if (static_cast<double>(free.size()) < kFreeShare * static_cast<double>(all.size())) continue;
-      Judgement j = judge(m, free);
-      const bool keeps_all = j.keeps > 0 && j.breaks == 0 && j.in_range;
-      // A marker the subject wears elsewhere on the segment than the
-      // template's (an offset marker on the back) fits none of the
-      // template's distances, but its point still moves rigidly with two or
-      // more markers of its segment: where the marker has no label at all,
-      // that is enough (a limb's distance across a joint may then break).
-      const bool on_segment = off_template && j.own_keeps >= 2 && j.own_breaks == 0 && j.own_within && lacking(m, free);
-      if (!keeps_all && !on_segment) continue;
-      if (best && j.misfit >= best->judgement.misfit) continue;
-      if (!better_than_labels(m, free, j, now)) continue;
-      best = Choice{i, std::move(j), free};
+      auto j = fits(m, free, off_template);
+      if (!j || (best && j->misfit >= best->judgement.misfit)) continue;
+      if (!better_than_labels(m, free, *j, now)) continue;
+      best = Choice{i, std::move(*j), free};
     }
     return best;
   }
