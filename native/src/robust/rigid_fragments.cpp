@@ -114,6 +114,7 @@ class RigidFragments {
         ++adopted;
         continue;
       }
+      pick = closest_lacking(pick, *best);
       const int mate = exchange_mate(pick, best->free);
       if (mate >= 0) exchange_through(pick, mate, ids_[best->fragment]);
       else take_fragment(pick, ids_[best->fragment]);
@@ -262,8 +263,9 @@ class RigidFragments {
   // Whether marker m has (almost) no label in the frames of these samples.
   bool lacking(int m, const std::vector<Sample>& at) {
     Index labeled = 0;
-    for (const Sample& x : at) labeled += slot(x.k, m) >= 0 ? 1 : 0;
-    return labeled < opt_.min_frames;
+    for (const Sample& x : at)
+      if (slot(x.k, m) >= 0 && ++labeled >= opt_.min_frames) return false;
+    return true;
   }
 
   struct Choice {
@@ -271,6 +273,23 @@ class RigidFragments {
     Judgement judgement;
     std::vector<Sample> free;  // the fragment's free samples
   };
+
+  // The fragment chosen for marker m goes instead to a marker with no label
+  // in its frames that fits it closer (by any rule, also a marker placed
+  // elsewhere than on the template): two markers lost together on one
+  // segment (the sternum and an acromion) must not end up with the first
+  // one on the other's point.
+  int closest_lacking(int m, Choice& choice) {
+    std::vector<Sample> now;
+    for (int n = 0; n < body_.marker_count(); ++n) {
+      if (n == m || !lacking(n, choice.free)) continue;
+      auto j = fits(n, choice.free, true);
+      if (!j || j->misfit >= choice.judgement.misfit || !better_than_labels(n, choice.free, *j, now)) continue;
+      choice.judgement = std::move(*j);
+      m = n;
+    }
+    return m;
+  }
 
   // The free fragment that would be the best marker m (closest to the
   // template's lengths among those that keep their distances), if any.
