@@ -149,5 +149,52 @@ TEST(RobustRigidFragments, AMarkerOnAnotherMarkersPointMovesToItsOwnFreeFragment
   }
 }
 
+// A pelvis whose p3 carries the swinging shank (so p3's distances down the
+// shank break and only its own segment vouches for it) and a one-marker
+// tail hanging from p2 that the subject does not wear, placed on the
+// template 1.3 times as far from p2 as the subject's p3 is. p3 has no label:
+// its point keeps the tail's one distance too, but it is p3's, which fits
+// it closer.
+TEST(RobustRigidFragments, AFragmentGoesToTheUnlabeledMarkerThatFitsItClosest) {
+  MarkerSet set("hip", {"pelvis", "shank", "tail"}, {-1, 0, 0}, {"p1", "p2", "p3", "s1", "ank", "t1"},
+                {0, 0, 0, 1, 1, 2});
+  Positions rest(6, 3);
+  rest << 0.1, 0.05, 1.0, -0.1, 0.05, 1.0, 0.08, -0.1, 0.95,  // pelvis
+      0.09, -0.08, 0.6, 0.1, 0.0, 0.1,                         // shank
+      0.0, 0.0, 0.0;                                           // tail, below
+  const Eigen::RowVector3d p2_to_p3 = rest.row(2) - rest.row(1);
+  rest.row(5) = rest.row(1) + Eigen::RowVector3d(-1.3 * p2_to_p3.norm(), 0.0, 0.0);
+  const SkeletonModel model(set, rest);
+  const BodyModel body(model);
+  ASSERT_EQ(model.marker_parents()[3], 2);  // the shank hangs from p3
+  ASSERT_EQ(model.marker_parents()[5], 1);  // the tail from p2
+
+  constexpr Index slots = 5, frames = 120;  // the tail is never seen
+  Take t;
+  t.xyz.assign(static_cast<size_t>(frames * slots * 3), 0.0f);
+  t.fragments.assign(static_cast<size_t>(frames * slots), -1);
+  t.labels.assign(static_cast<size_t>(frames * slots), -1);
+  t.confidence.assign(static_cast<size_t>(frames * slots), 0.0f);
+  const Eigen::Vector3d hip(0.1, 0.0, 1.0);
+  for (Index f = 0; f < frames; ++f) {
+    const Eigen::Matrix3d bend =
+        Eigen::AngleAxisd(0.6 * std::sin(0.1 * static_cast<double>(f)), Eigen::Vector3d::UnitX()).toRotationMatrix();
+    for (int m = 0; m < slots; ++m) {
+      Eigen::Vector3d x = rest.row(m).transpose();
+      if (m >= 3) x = hip + bend * (x - hip);
+      x += Eigen::Vector3d(0.0, 0.02 * static_cast<double>(f), 0.0);
+      const size_t cell = static_cast<size_t>(f * slots + m);
+      for (int k = 0; k < 3; ++k) t.xyz[cell * 3 + static_cast<size_t>(k)] = static_cast<float>(x[k]);
+      t.fragments[cell] = m;
+      if (m != 2) t.labels[cell] = m, t.confidence[cell] = 1.0f;
+    }
+  }
+  RigidFragmentOptions options;
+  options.tolerance = 0.012 * body.height();
+  const PointFrames view{t.xyz.data(), frames, slots};
+  EXPECT_EQ(adopt_rigid_fragments(body, view, t.fragments.data(), options, t.labels.data(), t.confidence.data()), 1);
+  for (Index f = 0; f < frames; ++f) EXPECT_EQ(t.labels[static_cast<size_t>(f * slots + 2)], 2) << f;
+}
+
 }  // namespace
 }  // namespace mocaplabel::robust
