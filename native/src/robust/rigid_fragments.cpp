@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <utility>
 #include <vector>
-#include <optional>
 
 namespace mocaplabel::robust {
 namespace {
@@ -17,8 +17,9 @@ constexpr double kFreeShare = 0.9;
 // Adult segment lengths differ by up to about a third between builds; a
 // distance beyond twice or below half the template's is another body part.
 constexpr double kMinRatio = 0.5, kMaxRatio = 2.0;
-// Passes over the markers: an adoption frees a point another marker may want.
-constexpr int kPasses = 4;
+// Adoptions per marker of the body at most (an adoption may free a point
+// another marker then wants, so there can be more than one per marker).
+constexpr int kMostAdoptionsPerMarker = 4;
 
 struct Sample {
   Index k;     // index into the sampled frames
@@ -91,7 +92,7 @@ class RigidFragments {
     // segment takes it).
     // Each adoption makes a free fragment labeled but may free the one the
     // marker had: the bound keeps two markers from trading points forever.
-    const int most = kPasses * n_markers;
+    const int most = kMostAdoptionsPerMarker * n_markers;
     int adopted = 0;
     while (adopted < most) {
       int pick = -1;

@@ -5,8 +5,14 @@
 // a swinging elbow) does not, and a ghost does not last. After the first
 // sweep, a marker that is left unlabeled, or whose labels do not keep their
 // distances, takes the free fragment that keeps them best, within a broad
-// range of the template's lengths; the subject's lengths are then measured
-// from it like from any confident label (subject_geometry).
+// range of the template's lengths (parent segments first; a mate whose label
+// sits on the marker's own point is exchanged instead; a fragment goes to
+// the unlabeled marker that fits it closest). Then a marker with no label
+// that the template places elsewhere on its segment takes the free point
+// that moves rigidly with its segment, and one whose point another marker
+// holds gets it when that marker has a free fragment of its own. The
+// subject's lengths are then measured from these like from any confident
+// label (subject_geometry).
 #pragma once
 
 #include <cstdint>
