@@ -81,6 +81,20 @@ def test_gaps_and_noise(walk):
     assert s.marker_accuracy >= 0.995, s.summary()
 
 
+@pytest.mark.parametrize("seed", [2, 4])
+def test_dense_short_gaps_do_not_make_labels_slide(seed):
+    # 15 % of the samples hidden in gaps of 1-10 frames, fragments cut at
+    # every gap: two mates of a segment are often hidden together, and the
+    # one whose point returns first must keep its own label (its track heads
+    # there), and a stretch the two sweeps label differently goes to the
+    # sweep whose labels fit the segment's shape. Before: 95.4 % and 98.5 %.
+    take = synthetic.make_take("full", frames=1200, seed=seed)
+    rng = np.random.default_rng(seed)
+    raw = scenarios.make_raw(scenarios.random_gaps(take.truth, 0.15, 1, 10, rng=rng), rng)
+    s = score_of(label(take.model, raw), raw)
+    assert s.marker_accuracy >= 0.99, s.summary()
+
+
 def test_a_fragment_keeps_one_label(walk):
     rng = np.random.default_rng(6)
     raw = scenarios.make_raw(scenarios.random_gaps(walk.truth, 0.05, rng=rng), rng)

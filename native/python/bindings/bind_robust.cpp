@@ -39,6 +39,9 @@ void define_robust(py::module_& m) {
       .def_readwrite("mirror_check", &RobustParams::mirror_check,
                      "Undo exchanges of two markers of a segment that mirror it, from the signs of the tetrahedra "
                      "it spans with the markers around it in the template (default True).")
+      .def_readwrite("shape_merge", &RobustParams::shape_merge,
+                     "Where the two sweeps label a segment differently in a frame, take the sweep whose labels fit "
+                     "the segment's measured shape far better (default True).")
       .def_readwrite("fragment_vote", &RobustParams::fragment_vote,
                      "Give each fragment the label most of its length carries (default True).")
       .def_readwrite("min_confidence", &RobustParams::min_confidence,

@@ -106,6 +106,7 @@ class RobustParams:
     backward_pass: bool      # second sweep the other way, merged (True)
     refine_geometry: bool    # measure the subject's geometry between sweeps (True)
     mirror_check: bool       # undo exchanges that mirror a segment, by the template's signs (True)
+    shape_merge: bool        # where the sweeps differ on a segment, the one fitting its shape far better (True)
     fragment_vote: bool      # one label per fragment unless it swapped (True)
     min_confidence: float    # drop labels below this confidence (0.0)
 

@@ -11,6 +11,7 @@
 #include "mocaplabel/robust/fragment_vote.hpp"
 #include "mocaplabel/robust/frame_points.hpp"
 #include "mocaplabel/robust/initialisation.hpp"
+#include "mocaplabel/robust/shape_merge.hpp"
 #include "mocaplabel/robust/subject_geometry.hpp"
 #include "mocaplabel/robust/swap_check.hpp"
 #include "mocaplabel/robust/sweep_merge.hpp"
@@ -154,6 +155,10 @@ Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const
     // from the last frame back, frames before it from the first frame on.
     if (start.frame < take.frames - 1) sweep(tracker, take.frames - 1, take.frames - 1, start.frame + 1, second, progress, done);
     if (start.frame > 0) sweep(tracker, 0, start.frame - 1, 0, second, progress, done);
+    // Residuals below a tenth of the length tolerance per marker are noise.
+    if (params.shape_merge)
+      prefer_sweep_by_shape(body, take, out.labels.data(), out.confidence.data(), labels2.data(), conf2.data(),
+                            0.1 * params.length_tolerance * body.height());
     merge_sweeps(take.frames, take.points, n_markers, out.labels.data(), out.confidence.data(), labels2.data(),
                  conf2.data());
   }

@@ -16,8 +16,10 @@ struct Search {
   const StructureQuery& q;
   const Eigen::MatrixX3d& points;
   std::vector<std::vector<std::pair<int, double>>> candidates;  // per missing: (point, error vs known)
+  std::vector<std::vector<double>> choice;  // per missing, per candidate: extra cost of choosing it
   std::vector<int> chosen, best;
   std::vector<double> err, best_err;
+  std::vector<double> extra;  // per missing: choice cost of its chosen candidate
   int best_count = -1;
   double best_total = 0.0;
   int nodes = 0;
@@ -36,7 +38,7 @@ struct Search {
       if (chosen[i] < 0) continue;
       if (support(i, chosen) < q.need[i]) return;
       ++count;
-      total += err[i];
+      total += err[i] + extra[i];
     }
     if (count > best_count || (count == best_count && total < best_total)) {
       best_count = count;
@@ -49,7 +51,8 @@ struct Search {
   void dfs(size_t depth) {
     if (++nodes > q.node_limit) return;
     if (depth == chosen.size()) return leaf();
-    for (const auto& [p, e0] : candidates[depth]) {
+    for (size_t c = 0; c < candidates[depth].size(); ++c) {
+      const auto& [p, e0] = candidates[depth][c];
       bool ok = std::find(chosen.begin(), chosen.begin() + static_cast<long>(depth), p) ==
                 chosen.begin() + static_cast<long>(depth);
       double e = e0;
@@ -64,10 +67,12 @@ struct Search {
       if (!ok) continue;
       chosen[depth] = p;
       err[depth] = e;
+      extra[depth] = choice[depth][c];
       dfs(depth + 1);
     }
     chosen[depth] = -1;
     err[depth] = 0.0;
+    extra[depth] = 0.0;
     dfs(depth + 1);
   }
 };
@@ -78,8 +83,8 @@ StructureMatch search_structure(const StructureQuery& q, const Eigen::MatrixX3d&
   const size_t k = q.known.size();
   StructureMatch out{std::vector<int>(k, -1), std::vector<double>(k, 0.0)};
   if (k == 0) return out;
-  Search s{q, points, std::vector<std::vector<std::pair<int, double>>>(k), std::vector<int>(k, -1), {},
-           std::vector<double>(k, 0.0), {}};
+  Search s{q, points, std::vector<std::vector<std::pair<int, double>>>(k), std::vector<std::vector<double>>(k),
+           std::vector<int>(k, -1), {}, std::vector<double>(k, 0.0), {}, std::vector<double>(k, 0.0)};
   for (size_t i = 0; i < k; ++i) {
     for (int p : q.free_points) {
       double e = 0.0;
@@ -97,6 +102,13 @@ StructureMatch search_structure(const StructureQuery& q, const Eigen::MatrixX3d&
     // Best first, so the node limit cuts the least likely branches.
     std::sort(s.candidates[i].begin(), s.candidates[i].end(),
               [](const auto& x, const auto& y) { return x.second < y.second; });
+    s.choice[i].assign(s.candidates[i].size(), 0.0);
+    for (size_t c = 0; c < s.candidates[i].size(); ++c)
+      for (const auto& con : q.known[i]) {
+        if (con.choice_scale <= 0.0) continue;
+        const double e = ((points.row(s.candidates[i][c].first).transpose() - con.at).norm() - con.length) / con.choice_scale;
+        s.choice[i][c] += e * e;
+      }
   }
   s.dfs(0);
   if (s.best_count <= 0) return out;

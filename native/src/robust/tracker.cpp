@@ -141,13 +141,9 @@ void Tracker::stage_predicted(Index t, int dir) {
     here_ = point_fragment_;
     std::sort(here_.begin(), here_.end());
   }
-  const double floor_gate = 0.5 * body_.marker_spacing();
   for (int m : rows) {
     const auto& s = state_[m];
-    // Each track's gate follows how well it has been predicted (a foot
-    // striking the ground needs more than a sternum), between half the
-    // marker spacing and the track_gate bound.
-    const double gate = s.err2 < 0.0 ? track_gate_ : std::clamp(5.0 * std::sqrt(s.err2), floor_gate, track_gate_);
+    const double gate = track_own_gate(s);
     const double g2 = gate * gate;
     // The marker's trajectory ended: it is more likely hidden than moved
     // onto another trajectory's point, so that costs four times more.
@@ -163,6 +159,14 @@ void Tracker::stage_predicted(Index t, int dir) {
   }
   assign_components(rows, 0);
   for (int m : rows) tracked_[static_cast<size_t>(m)] = point_of_marker_[static_cast<size_t>(m)] >= 0;
+}
+
+double Tracker::track_own_gate(const MarkerState& s) const {
+  // Each track's gate follows how well it has been predicted (a foot
+  // striking the ground needs more than a sternum), between half the
+  // marker spacing and the track_gate bound.
+  const double floor_gate = 0.5 * body_.marker_spacing();
+  return s.err2 < 0.0 ? track_gate_ : std::clamp(5.0 * std::sqrt(s.err2), floor_gate, track_gate_);
 }
 
 void Tracker::assign_components(const std::vector<int>& rows, int stage) {

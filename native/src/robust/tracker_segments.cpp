@@ -216,6 +216,11 @@ void Tracker::stage_structure(size_t set_index) {
     if (recent[i]) {
       const Eigen::Vector3d heading = st.has_vel ? Eigen::Vector3d(st.pos + st.vel * static_cast<double>(hidden)) : st.pos;
       q.known[i].push_back({heading, 0.0, track_gate_ * (1.0 + 0.5 * static_cast<double>(hidden))});
+      // Where the distances fit two markers alike (a returning point wanted
+      // by two hidden mates of a shank), the one whose own track heads
+      // there takes it: the heading's error also counts on the track's own
+      // gate (how well it has been predicted), widened with each frame hidden.
+      q.known[i].back().choice_scale = track_own_gate(st) * static_cast<double>(std::max<Index>(hidden, 1));
     }
     anchored = anchored || !q.known[i].empty();
     q.need[i] = std::min<int>(2, static_cast<int>(nbs[static_cast<size_t>(missing[i])].size()));

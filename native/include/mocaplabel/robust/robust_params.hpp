@@ -40,6 +40,9 @@ struct RobustParams {
   // the tetrahedra it spans with the markers around it, from the template),
   // where the template's distances cannot decide (another subject).
   bool mirror_check = true;
+  // Where the two sweeps label a segment differently in a frame, take the
+  // sweep whose labels fit the segment's measured shape far better.
+  bool shape_merge = true;
   // Give each fragment (trajectory id) the label most of its length carries.
   bool fragment_vote = true;
   // Labels with a confidence below this are dropped (-1).

@@ -16,6 +16,11 @@ struct StructureQuery {
     Eigen::Vector3d at;  // a labeled marker's point
     double length;       // reference distance to it
     double tolerance;    // allowed error of that distance
+    // > 0: between assignments that label as many markers, this distance's
+    // error on this scale also counts (a track's own prediction error is far
+    // tighter than the hard tolerance); the reported quality keeps the
+    // tolerance alone.
+    double choice_scale = 0.0;
   };
   std::vector<std::vector<Constraint>> known;  // per missing marker
   // Between missing markers i and j: reference distance and tolerance

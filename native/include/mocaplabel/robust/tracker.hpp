@@ -66,6 +66,8 @@ class Tracker {
   };
 
   void stage_predicted(Index t, int dir);
+  // A track's gate around its constant-velocity prediction (m).
+  double track_own_gate(const MarkerState& s) const;
   // Frees labels that do not fit their segment's shape (labels slid along
   // a segment while one of its markers was hidden).
   void verify_segment(size_t set_index, Index t, int dir);
