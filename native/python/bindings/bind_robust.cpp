@@ -36,6 +36,9 @@ void define_robust(py::module_& m) {
                      "Second sweep in the other direction, merged with the first (default True).")
       .def_readwrite("refine_geometry", &RobustParams::refine_geometry,
                      "Measure the subject's own segment geometry after the first sweep (default True).")
+      .def_readwrite("rigid_fragments", &RobustParams::rigid_fragments,
+                     "Before measuring, give a marker left unlabeled (or whose labels do not keep their distances "
+                     "to its mates) the free fragment that keeps them over the take (default True; needs fragments).")
       .def_readwrite("mirror_check", &RobustParams::mirror_check,
                      "Undo exchanges of two markers of a segment that mirror it, from the signs of the tetrahedra "
                      "it spans with the markers around it in the template (default True).")
@@ -44,6 +47,9 @@ void define_robust(py::module_& m) {
                      "the segment's measured shape far better (default True).")
       .def_readwrite("fragment_vote", &RobustParams::fragment_vote,
                      "Give each fragment the label most of its length carries (default True).")
+      .def_readwrite("cut_swaps", &RobustParams::cut_swaps,
+                     "Cut a fragment where its points show it swapped ids with another (each continues where the "
+                     "other was heading), so the tracker and the vote keep the parts apart (default True).")
       .def_readwrite("min_confidence", &RobustParams::min_confidence,
                      "Drop labels whose confidence is below this (default 0.0).")
       .def("__repr__", [](const RobustParams& p) {
