@@ -107,6 +107,7 @@ class RobustParams:
     refine_geometry: bool    # measure the subject's geometry between sweeps (True)
     rigid_fragments: bool    # unlabeled markers take the free fragment that keeps their distances (True)
     mirror_check: bool       # undo exchanges that mirror a segment, by the template's signs (True)
+    shape_merge: bool        # where the sweeps differ on a segment, the one fitting its shape far better (True)
     fragment_vote: bool      # drop coexisting claims, then one label per fragment unless it swapped (True)
     cut_swaps: bool          # cut fragments where their points show a swap (True)
     min_confidence: float    # drop labels below this confidence (0.0)

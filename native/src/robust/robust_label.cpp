@@ -14,6 +14,7 @@
 #include "mocaplabel/robust/frame_points.hpp"
 #include "mocaplabel/robust/initialisation.hpp"
 #include "mocaplabel/robust/rigid_fragments.hpp"
+#include "mocaplabel/robust/shape_merge.hpp"
 #include "mocaplabel/robust/subject_geometry.hpp"
 #include "mocaplabel/robust/swap_check.hpp"
 #include "mocaplabel/robust/sweep_merge.hpp"
@@ -146,6 +147,10 @@ void label_piece(const BodyModel& templ, const PointFrames& take, const std::int
     const Index first_seen = seen.begin < 0 ? 0 : seen.begin;
     if (start.frame < last) sweep(tracker, last, last, start.frame + 1, second, progress, done);
     if (start.frame > first_seen) sweep(tracker, first_seen, start.frame - 1, first_seen, second, progress, done);
+    // Residuals below a tenth of the length tolerance per marker are noise.
+    if (params.shape_merge)
+      prefer_sweep_by_shape(body, take, labels, conf, labels2.data(), conf2.data(),
+                            0.1 * params.length_tolerance * body.height());
     merge_sweeps(take.frames, take.points, n_markers, labels, conf, labels2.data(), conf2.data());
   }
   if (params.mirror_check) exchange_mirrored_frames(body, take, labels);
