@@ -7,7 +7,9 @@ call. Every row labels the same frames (a T-pose second, then walking; the
 NumPy reading is slow, so the default take is short) and prints frames per
 second and its speed relative to the first row. The robust labeler starts once per take and
 then tracks, so a few hundred frames say little about its speed: it is also timed on a long
-120 Hz take (--long-frames), in a child process that reports its peak memory beyond the take.
+120 Hz take (--long-frames), in a child process that reports its peak memory beyond the take,
+once without and once with the raw take's fragments (trajectory ids, as a raw C3D gives them:
+they turn on the swap cuts, the rigid-fragment step and the vote), in wall-clock and CPU time.
 """
 
 from __future__ import annotations
@@ -64,37 +66,44 @@ def _peak_rss_bytes() -> int:
     return 0
 
 
-def _long_take_child(path: str, queue) -> None:
+def _long_take_child(path: str, fragments_path: str | None, queue) -> None:
     """Runs in a fresh process that only loads the take, so its peak memory is the labeler's."""
     points = np.load(path)
+    fragments = np.load(fragments_path) if fragments_path else None
     model = synthetic.skeleton_model("full")
     before = _rss_bytes()
     with open("/proc/self/clear_refs", "w") as f:  # reset the peak-RSS mark (VmHWM)
         f.write("5")
-    start = time.perf_counter()
-    _core.robust_label(model, points, None, _core.RobustParams(), up_axis=2)
-    seconds = time.perf_counter() - start
-    queue.put((points.shape, seconds, max(0, _peak_rss_bytes() - before), points.nbytes))
+    start, cpu = time.perf_counter(), time.process_time()
+    _core.robust_label(model, points, fragments, _core.RobustParams(), up_axis=2)
+    seconds, cpu = time.perf_counter() - start, time.process_time() - cpu
+    queue.put((points.shape, seconds, cpu, max(0, _peak_rss_bytes() - before), points.nbytes))
 
 
 def long_take(frames: int, seed: int) -> None:
-    """The robust labeler's throughput on a long 120 Hz take, and its extra peak memory."""
+    """The robust labeler's throughput on a long 120 Hz take, without and with the raw take's
+    fragments (trajectory ids: what a raw C3D gives, and what turns on the fragment steps), and
+    its extra peak memory. Wall-clock and CPU time both: on a shared machine the CPU time is the
+    labeler's own cost (it runs on one thread)."""
     take = synthetic.make_take("full", frames=frames, rate=120.0, seed=seed)
     raw = scenarios.make_raw(take.truth, np.random.default_rng(seed))
     with tempfile.TemporaryDirectory() as folder:
-        path = os.path.join(folder, "points.npy")
+        path, fragments_path = os.path.join(folder, "points.npy"), os.path.join(folder, "fragments.npy")
         np.save(path, raw.points)
+        np.save(fragments_path, raw.fragments)
         del take, raw
         ctx = multiprocessing.get_context("spawn")
-        queue = ctx.Queue()
-        child = ctx.Process(target=_long_take_child, args=(path, queue))
-        child.start()
-        shape, seconds, extra, take_bytes = queue.get()
-        child.join()
-    fps = shape[0] / seconds
-    print(f"robust (C++) on a long take: {shape[0]} frames x {shape[1]} points at 120 Hz: {seconds:.2f} s, "
-          f"{fps:.0f} frames/s (a 1-hour 120 Hz take: {432000 / fps:.1f} s); peak memory above the take "
-          f"{extra / 2**20:.0f} MiB = {extra / take_bytes:.2f} x the take's points ({take_bytes / 2**20:.0f} MiB)")
+        for label, frag in (("without fragments", None), ("with fragments", fragments_path)):
+            queue = ctx.Queue()
+            child = ctx.Process(target=_long_take_child, args=(path, frag, queue))
+            child.start()
+            shape, seconds, cpu, extra, take_bytes = queue.get()
+            child.join()
+            fps, cpu_fps = shape[0] / seconds, shape[0] / max(cpu, 1e-9)
+            print(f"robust (C++) on a long take {label}: {shape[0]} frames x {shape[1]} points at 120 Hz: "
+                  f"{seconds:.2f} s, {fps:.0f} frames/s ({cpu_fps:.0f} per CPU second; a 1-hour 120 Hz take: "
+                  f"{432000 / fps:.1f} s); peak memory above the take {extra / 2**20:.0f} MiB = "
+                  f"{extra / take_bytes:.2f} x the take's points ({take_bytes / 2**20:.0f} MiB)")
 
 
 def main(argv=None) -> int:
