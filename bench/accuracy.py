@@ -109,6 +109,8 @@ C3D_TAKES = [
 ARM_SECONDS = 2.0
 MARKDOWN = False  # --markdown: rows as a markdown table, notes after it
 NOTES: list[str] = []
+RESULTS: list[dict] = []  # every printed row, for --matrix
+TARGET_MARKERS, TARGET_GHOSTS, TARGET_BACK = 0.995, 0.01, 0.99  # the issue's targets for the robust method
 LOST_SECONDS = 0.5
 SEED = 2026
 
@@ -263,6 +265,8 @@ def print_row(row, name, kind, method, results, names):
     mean = float(np.mean([r["markers"] for r in results]))
     seconds = float(np.mean([r["seconds"] for r in results]))
     recorded = min(r["recorded"] for r in results) if "recorded" in results[0] else None
+    RESULTS.append({"row": row, "scenario": name, "template": kind, "method": method, "markers": worst("markers"),
+                    "ghosts": max(ghosts) if ghosts else None, "back": min(arms) if arms else None})
     if MARKDOWN:
         pct = lambda x: f"{100 * x:.2f} %"
         as_recorded = f"as recorded {pct(recorded[0])}" if recorded else ""
@@ -419,6 +423,8 @@ def main(argv=None) -> int:
     parser.add_argument("--sets", default="opensim,c3d", help="opensim (the TRC takes), c3d (the C3D samples)")
     parser.add_argument("--no-synthetic", action="store_true", help="skip the synthetic everything-at-once take")
     parser.add_argument("--markdown", action="store_true", help="print the table as markdown (for the README)")
+    parser.add_argument("--matrix", action="store_true",
+                        help="also print, per method, a take x scenario matrix of the worst draws (markdown)")
     parser.add_argument("--seeds", type=int, default=5,
                         help="draws per scenario (default 5; each row prints the worst; 1 = the first draw only)")
     args = parser.parse_args(argv)
@@ -450,7 +456,37 @@ def main(argv=None) -> int:
         synthetic_everything(args.seeds)
     for note in NOTES:
         print(f"\n{note}")
+    if args.matrix:
+        print_matrix()
     return 0
+
+
+def print_matrix():
+    """Per method, one markdown line per take and template, one column per scenario: the worst
+    draw's markers right, with the ghosts labeled (g) and the share right from the 5th frame back
+    (b) where the scenario has them; a cell that misses a target of the issue is marked x."""
+    for method in dict.fromkeys(r["method"] for r in RESULTS):
+        rows = [r for r in RESULTS if r["method"] == method]
+        columns = [s for s in SCENARIOS + ["all"] if any(r["scenario"] == s for r in rows)]
+        print(f"\n{method}, worst of the draws:\n\n| take | template | " + " | ".join(columns) + " |")
+        print("|---|---|" + "---|" * len(columns))
+        for key in dict.fromkeys((r["row"], r["template"]) for r in rows):
+            cells = []
+            for scenario in columns:
+                r = next((r for r in rows if (r["row"], r["template"]) == key and r["scenario"] == scenario), None)
+                if r is None:
+                    cells.append("")
+                    continue
+                cell = f"{100 * r['markers']:.2f}"
+                miss = r["markers"] < TARGET_MARKERS
+                if r["ghosts"] is not None:
+                    cell += f" (g {100 * r['ghosts']:.2f})"
+                    miss |= r["ghosts"] > TARGET_GHOSTS
+                if r["back"] is not None:
+                    cell += f" (b {100 * r['back']:.1f})"
+                    miss |= r["back"] < TARGET_BACK
+                cells.append(cell + (" x" if miss and method == "robust" else ""))
+            print(f"| {key[0]} | {key[1]} | " + " | ".join(cells) + " |")
 
 
 if __name__ == "__main__":
