@@ -251,3 +251,29 @@ def test_every_marker_gone_mid_take_and_at_its_end(walk):
         raw = scenarios.make_raw(truth, np.random.default_rng(seed))
         s = score_of(label(model, raw), raw)
         assert s.marker_accuracy >= 0.995, s.summary()
+
+
+def test_ghost_after_ghost_where_a_marker_never_seen_would_be(walk):
+    # Two upper-arm markers the take never shows (worn in the template only;
+    # too few left for a rigid fill), and a chain of short ghosts where one
+    # of them would be, each 6 frames with 3 frames between. A find from
+    # distances alone must last confirm_frames frames, and a run taken back
+    # must not give a marker with no track one: else the next ghost, beside
+    # the last one's heading, is found as "seen a moment ago" and kept
+    # (before: all 72 of the chain). A reflection between
+    # the knees in the first frames makes frame 0 as full as a ghost's frame,
+    # so the start (one candidate: the first fullest frame) is not on a ghost.
+    names = walk.markerset.marker_names
+    marker = names.index("LUPA")
+    truth = walk.truth.copy()
+    truth[:, [marker, names.index("LSHO")]] = np.nan
+    ghost = np.full((len(truth), 2, 3), np.nan, dtype=np.float32)
+    for lo in range(130, 230, 9):
+        ghost[lo:lo + 6, 0] = walk.truth[lo:lo + 6, marker] + np.float32(0.01)
+    knees = [names.index("LKNE"), names.index("RKNE")]
+    ghost[:10, 1] = walk.truth[:10, knees].mean(axis=1)
+    raw = scenarios.make_raw(truth, np.random.default_rng(13), ghosts=ghost)
+    s = score_of(label(walk.model, raw, init_candidates=1), raw)
+    assert s.ghost_points == int(np.isfinite(ghost).all(axis=2).sum())
+    assert s.ghosts_labeled == 0, s.summary()
+    assert s.marker_accuracy == 1.0, s.summary()

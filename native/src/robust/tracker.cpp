@@ -248,9 +248,17 @@ void Tracker::confirm_runs(Index t, const SweepOutput& out) {
     }
     // A run found from structure alone that ended within a few frames was
     // most likely a ghost in the right place: take its labels back.
-    if (r.structural && r.length > 0 && r.length < need)
+    if (r.structural && r.length > 0 && r.length < need) {
       for (Index c : r.cells)
         if (out.labels[c] == static_cast<std::int32_t>(m)) out.labels[c] = -1, out.confidence[c] = 0.0f;
+      // Of a marker that had no track yet (not shown so far, or never: a
+      // marker the subject does not wear) it is no track either: where it
+      // went must not make the next find "recent" (ghost after ghost, each
+      // found beside the last one's heading, would never be asked to last).
+      // A marker tracked before keeps what the run saw: in dense gaps its
+      // short finds are mostly the marker itself.
+      if (!r.before.ever) state_[m] = r.before;
+    }
     r = Run{};
   }
 }
@@ -290,6 +298,8 @@ void Tracker::commit(Index t, const SweepOutput& out) {
       continue;
     }
     const Eigen::Vector3d x = frame_.xyz.row(p).transpose();
+    // The track as it was before this run: restored if the run is taken back.
+    if (runs_[static_cast<size_t>(m)].length == 0) runs_[static_cast<size_t>(m)].before = s;
     if (tracked_[static_cast<size_t>(m)]) {
       const double e2 = (x - predicted_[static_cast<size_t>(m)]).squaredNorm();
       s.err2 = s.err2 < 0.0 ? e2 : 0.8 * s.err2 + 0.2 * e2;

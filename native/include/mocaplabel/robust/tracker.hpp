@@ -110,6 +110,7 @@ class Tracker {
     Index length = 0;
     bool structural = false;
     std::vector<Index> cells;  // cells labeled while unconfirmed
+    MarkerState before;        // the marker's track before the run began
   };
   std::vector<Run> runs_;  // per marker: its current run of labeled frames  // matched by its own track (stage A) this frame            // estimate_ set by a prediction this frame
   std::vector<std::int32_t> point_fragment_;
