@@ -110,8 +110,9 @@ void BodyModel::build_neighbours() {
       for (size_t b = 0; b < f.markers.size(); ++b) {
         if (a == b) continue;
         const bool joint = static_cast<int>(a) >= f.own || static_cast<int>(b) >= f.own;
-        neighbours_[static_cast<size_t>(f.markers[a])].push_back(
-            {f.markers[b], f.lengths(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)), joint});
+        const auto ia = static_cast<Eigen::Index>(a), ib = static_cast<Eigen::Index>(b);
+        const double spread = f.spread.rows() == f.lengths.rows() && f.spread.size() > 0 ? f.spread(ia, ib) : 0.0;
+        neighbours_[static_cast<size_t>(f.markers[a])].push_back({f.markers[b], f.lengths(ia, ib), joint, spread});
       }
 }
 
@@ -121,9 +122,11 @@ void BodyModel::set_shape(size_t i, const Eigen::MatrixX3d& shape) {
   build_neighbours();
 }
 
-void BodyModel::set_geometry(size_t i, const Eigen::MatrixX3d& shape, const Eigen::MatrixXd& lengths) {
+void BodyModel::set_geometry(size_t i, const Eigen::MatrixX3d& shape, const Eigen::MatrixXd& lengths,
+                             const Eigen::MatrixXd& spread) {
   fit_sets_[i].shape = shape;
   fit_sets_[i].lengths = lengths;
+  fit_sets_[i].spread = spread;
   build_neighbours();
 }
 

@@ -1,6 +1,7 @@
 #include "mocaplabel/robust/subject_geometry.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <vector>
 
@@ -9,6 +10,16 @@ namespace {
 
 constexpr Index kMaxFrames = 2000;
 constexpr size_t kMinSamples = 10;
+
+// Share of the samples a measured spread covers (0.95 and 0.9 let the
+// widened gates take wrong points on a synthetic take with 15 % gaps).
+constexpr double kSpreadShare = 0.75;
+
+double percentile(std::vector<double>& v, double share) {
+  auto at = v.begin() + static_cast<long>(share * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), at, v.end());
+  return *at;
+}
 
 double median(std::vector<double>& v) {
   auto mid = v.begin() + static_cast<long>(v.size() / 2);
@@ -44,12 +55,18 @@ void measure_subject_geometry(BodyModel& body, const PointFrames& take, const st
     const auto& frames = samples[i];
     if (frames.size() < kMinSamples) continue;
     const Eigen::Index n = static_cast<Eigen::Index>(sets[i].markers.size());
-    Eigen::MatrixXd lengths = Eigen::MatrixXd::Zero(n, n);
-    std::vector<double> d(frames.size());
+    Eigen::MatrixXd lengths = Eigen::MatrixXd::Zero(n, n), spread = lengths;
+    std::vector<double> d(frames.size()), off(frames.size());
     for (Eigen::Index a = 0; a < n; ++a)
       for (Eigen::Index b = a + 1; b < n; ++b) {
         for (size_t k = 0; k < frames.size(); ++k) d[k] = (frames[k].row(a) - frames[k].row(b)).norm();
         lengths(a, b) = lengths(b, a) = median(d);
+        // Across the joint: how far the distance strays from its length,
+        // three quarters of the samples (the rest: the joint at its
+        // extremes, or a stray label the first sweep was sure of).
+        if (a < sets[i].own && b < sets[i].own) continue;
+        for (size_t k = 0; k < frames.size(); ++k) off[k] = std::abs(d[k] - lengths(a, b));
+        spread(a, b) = spread(b, a) = percentile(off, kSpreadShare);
       }
     size_t best = 0;
     double best_err = std::numeric_limits<double>::infinity();
@@ -62,7 +79,7 @@ void measure_subject_geometry(BodyModel& body, const PointFrames& take, const st
         }
       if (e < best_err) best_err = e, best = k;
     }
-    body.set_geometry(i, frames[best], lengths);
+    body.set_geometry(i, frames[best], lengths, spread);
   }
 }
 

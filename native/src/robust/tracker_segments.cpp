@@ -163,7 +163,10 @@ void Tracker::undo_exchange(const FitSet& set, const std::vector<int>& rows, con
 }
 
 double Tracker::tolerance(const Neighbour& n) const {
-  return length_tol_ + params_.length_slack * n.length * (n.across_joint ? 3.0 : 1.0);
+  const double slack = length_tol_ + params_.length_slack * n.length * (n.across_joint ? 3.0 : 1.0);
+  // Across a joint the take itself shows how far the distance moves with the
+  // joint's angle (measured from the first sweep's confident labels).
+  return n.across_joint ? std::max(slack, length_tol_ + n.spread) : slack;
 }
 
 bool Tracker::distances_agree(int marker, Index row) const {

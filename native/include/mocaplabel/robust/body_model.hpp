@@ -21,6 +21,10 @@ struct FitSet {
   int own = 0;               // how many of `markers` belong to the segment
   Eigen::MatrixX3d shape;    // reference positions of `markers` (template metres, any frame)
   Eigen::MatrixXd lengths;   // pairwise reference distances of `markers`
+  // How far each distance across the joint was seen to vary about its length
+  // in the take (empty until measured): a hip flexing moves the thigh
+  // markers towards the ASIS by more than any share of the length.
+  Eigen::MatrixXd spread;
 };
 
 // A reference distance from one marker to another that moves with it.
@@ -28,6 +32,7 @@ struct Neighbour {
   int marker;
   double length;
   bool across_joint;  // one of the two is a parent segment's marker: looser
+  double spread = 0.0;  // measured variation of the distance (FitSet::spread), 0 when unknown
 };
 
 class BodyModel {
@@ -61,7 +66,9 @@ class BodyModel {
   void set_shape(size_t i, const Eigen::MatrixX3d& shape);
   // Replaces shape and lengths of fit set i (lengths measured separately,
   // e.g. medians over many frames, while the shape is one good frame).
-  void set_geometry(size_t i, const Eigen::MatrixX3d& shape, const Eigen::MatrixXd& lengths);
+  // spread: FitSet::spread (may be empty).
+  void set_geometry(size_t i, const Eigen::MatrixX3d& shape, const Eigen::MatrixXd& lengths,
+                    const Eigen::MatrixXd& spread = Eigen::MatrixXd());
   // Scales every reference shape (and length) by s: a template of another size.
   void scale_shapes(double s);
   // The product of every scale_shapes factor: rest() times this is the subject's size.

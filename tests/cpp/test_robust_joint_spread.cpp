@@ -1,0 +1,79 @@
+// Distances across a joint vary with the joint's angle: the subject's
+// geometry measures how far (FitSet::spread, Neighbour::spread), so the
+// structure search gates them by what the take shows; distances within a
+// rigid segment keep no spread.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "mocaplabel/robust/body_model.hpp"
+#include "mocaplabel/robust/subject_geometry.hpp"
+#include "test_robust_figure.hpp"
+
+namespace mocaplabel::robust {
+namespace {
+
+using robust_test::figure;
+
+TEST(RobustJointSpread, MeasuredAcrossTheHipOnly) {
+  const SkeletonModel model = figure();
+  BodyModel body(model);
+  const Index frames = 60, points = model.marker_count();
+  const Eigen::MatrixX3d rest = model.rest();
+  // The right thigh (tr1..tr3, markers 12-14) flexes about the hip by up to
+  // 70 degrees; everything else stands still.
+  const Eigen::Vector3d hip(0.1, 0.0, 0.9);
+  std::vector<float> xyz(static_cast<size_t>(frames * points * 3));
+  std::vector<std::int32_t> labels(static_cast<size_t>(frames * points));
+  std::vector<float> conf(labels.size(), 1.0f);
+  for (Index f = 0; f < frames; ++f) {
+    const double angle = 1.22 * static_cast<double>(f) / static_cast<double>(frames - 1);
+    const Eigen::Matrix3d r = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    for (Index m = 0; m < points; ++m) {
+      Eigen::Vector3d x = rest.row(m).transpose();
+      if (m >= 12 && m <= 14) x = hip + r * (x - hip);
+      for (int k = 0; k < 3; ++k) xyz[static_cast<size_t>((f * points + m) * 3 + k)] = static_cast<float>(x[k]);
+      labels[static_cast<size_t>(f * points + m)] = static_cast<std::int32_t>(m);
+    }
+  }
+  measure_subject_geometry(body, PointFrames{xyz.data(), frames, points}, labels.data(), conf.data(), 0.5f);
+  const FitSet* thigh = nullptr;
+  for (const auto& s : body.fit_sets())
+    if (s.markers.front() == 12) thigh = &s;
+  ASSERT_NE(thigh, nullptr);
+  ASSERT_EQ(thigh->markers.size(), 4u);  // tr1..tr3 and the pelvis marker at the hip
+  const int parent = thigh->markers.back();
+  bool saw_joint = false;
+  for (const auto& n : body.neighbours()[12]) {
+    if (n.marker == parent) {
+      // Against the distances the frames really show about their median.
+      std::vector<double> off;
+      for (Index f = 0; f < frames; ++f) {
+        const float* a = &xyz[static_cast<size_t>((f * points + 12) * 3)];
+        const float* b = &xyz[static_cast<size_t>((f * points + parent) * 3)];
+        off.push_back(std::sqrt(std::pow(a[0] - b[0], 2) + std::pow(a[1] - b[1], 2) + std::pow(a[2] - b[2], 2)));
+      }
+      std::vector<double> sorted = off;
+      std::sort(sorted.begin(), sorted.end());
+      const double med = sorted[sorted.size() / 2];
+      for (double& d : off) d = std::abs(d - med);
+      std::sort(off.begin(), off.end());
+      EXPECT_TRUE(n.across_joint);
+      EXPECT_GT(n.spread, 0.02);
+      EXPECT_GE(n.spread, off[off.size() / 2]);  // covers most of the samples
+      EXPECT_LE(n.spread, off.back() + 1e-6);
+      saw_joint = true;
+    } else {
+      EXPECT_FALSE(n.across_joint);
+      EXPECT_EQ(n.spread, 0.0);  // a rigid distance: the template's tolerance
+    }
+  }
+  EXPECT_TRUE(saw_joint);
+}
+
+}  // namespace
+}  // namespace mocaplabel::robust
