@@ -24,26 +24,11 @@ struct Search {
   double best_total = 0.0;
   int nodes = 0;
 
-  // Constraints that hold marker i with the other picks: everything known
-  // of it, and the distances to the other chosen markers; `distances`: of
-  // these, how many are distances to markers (not expected places).
-  int support(size_t i, const std::vector<int>& pick, int* distances = nullptr) const {
-    int n = static_cast<int>(q.known[i].size()), d = 0;
-    for (const auto& c : q.known[i]) d += c.supports ? 1 : 0;
+  int support(size_t i, const std::vector<int>& pick) const {
+    int n = static_cast<int>(q.known[i].size());
     for (size_t j = 0; j < pick.size(); ++j)
-      if (j != i && pick[j] >= 0 && q.pair_tolerance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) > 0.0) ++n, ++d;
-    if (distances) *distances = d;
+      if (j != i && pick[j] >= 0 && q.pair_tolerance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) > 0.0) ++n;
     return n;
-  }
-
-  // An expected place alone says little after a gap: its gate widens with
-  // each frame hidden, to half a limb after ten (a wrist whose elbow is
-  // hidden too took the thigh's free point), so a find needs at least one
-  // distance to another marker as well.
-  bool supported(size_t i, const std::vector<int>& pick) const {
-    int distances = 0;
-    const int n = support(i, pick, &distances);
-    return n >= q.need[i] && (q.need[i] == 0 || distances > 0);
   }
 
   void leaf() {
@@ -51,7 +36,7 @@ struct Search {
     double total = 0.0;
     for (size_t i = 0; i < chosen.size(); ++i) {
       if (chosen[i] < 0) continue;
-      if (!supported(i, chosen)) return;
+      if (support(i, chosen) < q.need[i]) return;
       ++count;
       total += err[i] + extra[i];
     }

@@ -229,7 +229,6 @@ void Tracker::stage_structure(size_t set_index) {
       // there takes it: the heading's error also counts on the track's own
       // gate (how well it has been predicted), widened with each frame hidden.
       q.known[i].back().choice_scale = track_own_gate(st) * static_cast<double>(std::max<Index>(hidden, 1));
-      q.known[i].back().supports = false;
     }
     // The segment's rigid fit predicted it this frame and found nothing in
     // its gate: a find from distances must still be near that prediction,
@@ -237,7 +236,7 @@ void Tracker::stage_structure(size_t set_index) {
     // anywhere the distances allow (a ghost beside the hidden marker).
     if (estimated_[static_cast<size_t>(missing[i])])
       q.known[i].push_back({predicted_[static_cast<size_t>(missing[i])], 0.0,
-                            1.5 * fill_gate_of_[static_cast<size_t>(missing[i])], 0.0, false});
+                            1.5 * fill_gate_of_[static_cast<size_t>(missing[i])]});
     anchored = anchored || !q.known[i].empty();
     q.need[i] = std::min<int>(2, static_cast<int>(nbs[static_cast<size_t>(missing[i])].size()));
   }

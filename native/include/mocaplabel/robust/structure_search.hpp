@@ -21,16 +21,12 @@ struct StructureQuery {
     // tighter than the hard tolerance); the reported quality keeps the
     // tolerance alone.
     double choice_scale = 0.0;
-    // false: a place the marker is expected (its track's heading, a rigid
-    // fit's prediction) rather than a distance to another marker; it counts
-    // towards need only beside at least one distance.
-    bool supports = true;
   };
   std::vector<std::vector<Constraint>> known;  // per missing marker
   // Between missing markers i and j: reference distance and tolerance
   // (tolerance <= 0: no constraint between them).
   Eigen::MatrixXd pair_length, pair_tolerance;
-  std::vector<int> need;         // per missing marker: constraints that must support it
+  std::vector<int> need;         // per missing marker: distances that must support it
   std::vector<int> free_points;  // candidate rows of the frame's points
   int node_limit = 20000;        // bounds the search on crowded frames
 };
