@@ -43,6 +43,10 @@ void define_robust(py::module_& m) {
       .def_readwrite("mirror_check", &RobustParams::mirror_check,
                      "Undo exchanges of two markers of a segment that mirror it, from the signs of the tetrahedra "
                      "it spans with the markers around it in the template (default True).")
+      .def_readwrite("chain_check", &RobustParams::chain_check,
+                     "Over each stretch of frames where both are labeled, undo an exchange of the labels of two "
+                     "one-marker segments joined by a joint (elbow and wrist) when the distances to the markers "
+                     "around them fit clearly better exchanged (default True).")
       .def_readwrite("shape_merge", &RobustParams::shape_merge,
                      "Where the two sweeps label a segment differently in a frame, take the sweep whose labels fit "
                      "the segment's measured shape far better (default True).")

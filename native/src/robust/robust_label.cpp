@@ -7,6 +7,7 @@
 
 #include "mocaplabel/core/errors.hpp"
 #include "mocaplabel/robust/body_model.hpp"
+#include "mocaplabel/robust/chain_check.hpp"
 #include "mocaplabel/robust/chirality_check.hpp"
 #include "mocaplabel/robust/fragment_cuts.hpp"
 #include "mocaplabel/robust/fragment_overlap.hpp"
@@ -112,6 +113,9 @@ void label_piece(const BodyModel& templ, const PointFrames& take, const std::int
 
   BodyModel body = templ;
   body.scale_shapes(start.init.scale);
+  // The template at the subject's size, before any measuring: the chain
+  // check's lengths must not come from labels the chain may have exchanged.
+  const BodyModel scaled = body;
   SweepOutput first{labels, conf, positions};
   write_start(start, take, init_gate, first.labels, first.confidence);
   {
@@ -154,6 +158,8 @@ void label_piece(const BodyModel& templ, const PointFrames& take, const std::int
     merge_sweeps(take.frames, take.points, n_markers, labels, conf, labels2.data(), conf2.data());
   }
   if (params.mirror_check) exchange_mirrored_frames(body, take, labels);
+  if (params.chain_check)
+    exchange_chain_stretches(scaled, take, fragments, labels, params.length_tolerance * body.height(), params.length_slack);
 }
 
 }  // namespace

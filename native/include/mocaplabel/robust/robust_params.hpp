@@ -46,6 +46,10 @@ struct RobustParams {
   // the tetrahedra it spans with the markers around it, from the template),
   // where the template's distances cannot decide (another subject).
   bool mirror_check = true;
+  // Over each stretch where both are labeled, undo an exchange of two
+  // one-marker segments' labels (elbow and wrist) that the distances to the
+  // markers around them show (chain_check.hpp).
+  bool chain_check = true;
   // Where the two sweeps label a segment differently in a frame, take the
   // sweep whose labels fit the segment's measured shape far better.
   bool shape_merge = true;

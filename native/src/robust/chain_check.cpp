@@ -1,0 +1,128 @@
+#include "mocaplabel/robust/chain_check.hpp"
+
+#include <algorithm>
+#include <vector>
+
+namespace mocaplabel::robust {
+namespace {
+
+// A stretch shorter than this is too few frames to outvote a pose where the
+// wrist happens to sit at the upper arm's length from the shoulder.
+constexpr Index kMinStretch = 10;
+// A frame votes when the labels miss the distances by more than a rigid
+// distance may (the length tolerance, not the joint's looser one) and the
+// exchange keeps them four times better, as in exchange_by_neighbours; most
+// of the stretch's frames with a neighbour labeled must vote.
+constexpr double kRatio = 0.25;
+constexpr double kMajority = 0.6;
+
+struct Pair {
+  int a, b;
+};
+
+// Pairs of one-marker segments joined by a fit set: the child's set borrows
+// the parent's only marker.
+std::vector<Pair> chain_pairs(const BodyModel& body) {
+  const auto& sets = body.fit_sets();
+  const auto& set_of = body.fit_set_of_marker();
+  std::vector<Pair> out;
+  for (const auto& set : sets) {
+    if (set.own != 1 || set.markers.size() != 2) continue;
+    const int parent = set.markers[1];
+    const int ps = set_of[static_cast<size_t>(parent)];
+    if (ps < 0 || sets[static_cast<size_t>(ps)].own != 1) continue;
+    out.push_back({parent, set.markers[0]});
+  }
+  return out;
+}
+
+}  // namespace
+
+int exchange_chain_stretches(const BodyModel& body, const PointFrames& take, const std::int32_t* fragments,
+                             std::int32_t* labels, double tolerance, double slack) {
+  const std::vector<Pair> pairs = chain_pairs(body);
+  if (pairs.empty()) return 0;
+  const auto& neighbours = body.neighbours();
+  auto tol = [&](const Neighbour& n) {
+    const double t = tolerance + slack * n.length * (n.across_joint ? 3.0 : 1.0);
+    return n.across_joint ? std::max(t, tolerance + n.spread) : t;
+  };
+  const int n_markers = body.marker_count();
+  std::vector<Index> slot_of(static_cast<size_t>(n_markers));
+  auto fill_slots = [&](Index f) {
+    std::fill(slot_of.begin(), slot_of.end(), Index{-1});
+    for (Index s = 0; s < take.points; ++s) {
+      const std::int32_t m = labels[f * take.points + s];
+      if (m >= 0 && m < n_markers) slot_of[static_cast<size_t>(m)] = s;
+    }
+  };
+  // Squared, tolerance-scaled distance errors of marker m placed at slot s,
+  // to its labeled neighbours other than `skip`.
+  auto error_at = [&](Index f, int m, Index s, int skip, double* floor) {
+    double e = 0.0;
+    const Eigen::Vector3d x = take.at(f, s);
+    for (const auto& n : neighbours[static_cast<size_t>(m)]) {
+      const Index t = slot_of[static_cast<size_t>(n.marker)];
+      if (n.marker == skip || t < 0) continue;
+      const double q = ((x - take.at(f, t)).norm() - n.length) / tol(n);
+      e += q * q;
+      const double r = tolerance / tol(n);
+      *floor += r * r;
+    }
+    return e;
+  };
+  // Per pair: the first frame of the open stretch (-1: none), its votes and
+  // its frames with evidence (a neighbour other than the pair's labeled).
+  std::vector<Index> begin(pairs.size(), -1);
+  std::vector<int> votes(pairs.size(), 0), seen(pairs.size(), 0);
+  // The fragments the pair's labels were on in the frame before (-1: none).
+  std::vector<std::int32_t> frag_a(pairs.size(), -1), frag_b(pairs.size(), -1);
+  auto fragment = [&](Index f, Index s) { return fragments ? fragments[f * take.points + s] : std::int32_t{-1}; };
+  int exchanged = 0;
+  auto close = [&](size_t k, Index end) {
+    const Pair& p = pairs[k];
+    const Index b0 = begin[k];
+    if (b0 >= 0 && seen[k] >= kMinStretch && votes[k] >= kMajority * seen[k]) {
+      for (Index f = b0; f < end; ++f)
+        for (Index s = 0; s < take.points; ++s) {
+          std::int32_t& l = labels[f * take.points + s];
+          if (l == p.a) l = p.b;
+          else if (l == p.b) l = p.a;
+        }
+      ++exchanged;
+    }
+    begin[k] = -1;
+    votes[k] = seen[k] = 0;
+  };
+  // A stretch is exchanged when it closes, in frames before the current one:
+  // the current frame's slots stay right.
+  for (Index f = 0; f < take.frames; ++f) {
+    fill_slots(f);
+    for (size_t k = 0; k < pairs.size(); ++k) {
+      const Pair& p = pairs[k];
+      const Index sa = slot_of[static_cast<size_t>(p.a)], sb = slot_of[static_cast<size_t>(p.b)];
+      if (sa < 0 || sb < 0) {
+        close(k, f);
+        frag_a[k] = frag_b[k] = -1;
+        continue;
+      }
+      // A label moved to another fragment starts a new stretch: the tracker
+      // may have exchanged the two there while both were seen.
+      const std::int32_t fa = fragment(f, sa), fb = fragment(f, sb);
+      if (fragments && (fa < 0 || fb < 0 || fa != frag_a[k] || fb != frag_b[k])) close(k, f);
+      frag_a[k] = fa;
+      frag_b[k] = fb;
+      if (begin[k] < 0) begin[k] = f;
+      double floor = 0.0, unused = 0.0;
+      const double now = error_at(f, p.a, sa, p.b, &floor) + error_at(f, p.b, sb, p.a, &floor);
+      const double swapped = error_at(f, p.a, sb, p.b, &unused) + error_at(f, p.b, sa, p.a, &unused);
+      if (floor == 0.0) continue;
+      ++seen[k];
+      if (now > floor && swapped < kRatio * now) ++votes[k];
+    }
+  }
+  for (size_t k = 0; k < pairs.size(); ++k) close(k, take.frames);
+  return exchanged;
+}
+
+}  // namespace mocaplabel::robust

@@ -1,0 +1,117 @@
+// The stretch-level check for chains of one-marker segments: a trunk with
+// three markers, an upper arm with only the elbow, a forearm with only the
+// wrist. Elbow and wrist exchanged after a gap leave every distance of
+// their own segments as it was (one marker each); only the shoulder-elbow
+// distance across the joint tells.
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "mocaplabel/robust/body_model.hpp"
+#include "mocaplabel/robust/chain_check.hpp"
+#include "mocaplabel/skeleton/skeleton_model.hpp"
+
+namespace mocaplabel::robust {
+namespace {
+
+constexpr int kFrames = 60, kMarkers = 5, kElbow = 3, kWrist = 4;
+
+SkeletonModel arm_model() {
+  MarkerSet set("arm", {"trunk", "upper_arm", "forearm"}, {-1, 0, 1}, {"shoulder", "s2", "s3", "elbow", "wrist"},
+                {0, 0, 0, 1, 2});
+  Positions rest(kMarkers, 3);
+  rest << 0.2, 0.0, 1.4, -0.2, 0.0, 1.4, 0.0, 0.1, 1.6,  // trunk
+      0.22, 0.0, 1.1,                                     // elbow
+      0.24, 0.0, 0.85;                                    // wrist
+  return SkeletonModel(set, rest);
+}
+
+// slot = marker; the trunk turned and moved at random, the upper arm swung
+// about the shoulder and the elbow bent 0..90 degrees, 2 mm of noise.
+std::vector<float> arm_take(const SkeletonModel& model, std::mt19937& rng) {
+  std::uniform_real_distribution<double> angle(-3.14159, 3.14159), bend(0.0, 1.57), place(-1.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 0.002);
+  const Eigen::MatrixX3d rest = model.rest();
+  const double upper = (rest.row(kElbow) - rest.row(0)).norm(), fore = (rest.row(kWrist) - rest.row(kElbow)).norm();
+  std::vector<float> xyz;
+  for (int f = 0; f < kFrames; ++f) {
+    const Eigen::Matrix3d turn = Eigen::AngleAxisd(angle(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Vector3d shift(place(rng), place(rng), 0.0);
+    Eigen::MatrixX3d x(kMarkers, 3);
+    for (int r = 0; r < 3; ++r) x.row(r) = (turn * rest.row(r).transpose() + shift).transpose();
+    const Eigen::Vector3d down = Eigen::AngleAxisd(angle(rng) / 3.0, Eigen::Vector3d::UnitX()) * -Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d elbow = x.row(0).transpose() + upper * down;
+    const Eigen::Vector3d fore_dir = Eigen::AngleAxisd(bend(rng), Eigen::Vector3d::UnitY()) * down;
+    x.row(kElbow) = elbow.transpose();
+    x.row(kWrist) = (elbow + fore * fore_dir).transpose();
+    for (int r = 0; r < kMarkers; ++r)
+      for (int c = 0; c < 3; ++c) xyz.push_back(static_cast<float>(x(r, c) + noise(rng)));
+  }
+  return xyz;
+}
+
+std::vector<std::int32_t> right_labels() {
+  std::vector<std::int32_t> labels;
+  for (int f = 0; f < kFrames; ++f)
+    for (int m = 0; m < kMarkers; ++m) labels.push_back(m);
+  return labels;
+}
+
+// Elbow and wrist hidden in frames 27..29, and from frame 30 on each came
+// back on the other's point.
+TEST(RobustChainCheck, ElbowAndWristExchangedAfterAGapAreUndoneOnThatStretch) {
+  const SkeletonModel model = arm_model();
+  const BodyModel body(model);
+  std::mt19937 rng(5);
+  std::vector<float> xyz = arm_take(model, rng);
+  std::vector<std::int32_t> right = right_labels();
+  for (int f = 27; f < 30; ++f)
+    for (int m : {kElbow, kWrist}) {
+      for (int c = 0; c < 3; ++c) xyz[static_cast<size_t>((f * kMarkers + m) * 3 + c)] = std::nanf("");
+      right[static_cast<size_t>(f * kMarkers + m)] = -1;
+    }
+  std::vector<std::int32_t> labels = right;
+  for (int f = 30; f < kFrames; ++f) {
+    labels[static_cast<size_t>(f * kMarkers + kElbow)] = kWrist;
+    labels[static_cast<size_t>(f * kMarkers + kWrist)] = kElbow;
+  }
+  const PointFrames take{xyz.data(), kFrames, kMarkers};
+  const double tolerance = 0.012 * body.height();
+  EXPECT_EQ(exchange_chain_stretches(body, take, nullptr, labels.data(), tolerance, 0.08), 1);
+  EXPECT_EQ(labels, right);
+  // Right labels stay as they are.
+  EXPECT_EQ(exchange_chain_stretches(body, take, nullptr, labels.data(), tolerance, 0.08), 0);
+  EXPECT_EQ(labels, right);
+}
+
+// Both seen throughout, but the raw tracker's trajectories end at frame 40
+// and new ones begin (where the labeler exchanged the two): with the
+// fragments the stretch from 40 on is judged alone; without, the whole take
+// is one stretch, mostly right, and is left as it is.
+TEST(RobustChainCheck, AnExchangeWhereBothStayedSeenIsFoundByTheFragments) {
+  const SkeletonModel model = arm_model();
+  const BodyModel body(model);
+  std::mt19937 rng(6);
+  std::vector<float> xyz = arm_take(model, rng);
+  const std::vector<std::int32_t> right = right_labels();
+  std::vector<std::int32_t> labels = right, fragments;
+  for (int f = 0; f < kFrames; ++f)
+    for (int m = 0; m < kMarkers; ++m) fragments.push_back(f < 40 || m < kElbow ? m : m + kMarkers);
+  for (int f = 40; f < kFrames; ++f) {
+    labels[static_cast<size_t>(f * kMarkers + kElbow)] = kWrist;
+    labels[static_cast<size_t>(f * kMarkers + kWrist)] = kElbow;
+  }
+  const PointFrames take{xyz.data(), kFrames, kMarkers};
+  const double tolerance = 0.012 * body.height();
+  std::vector<std::int32_t> without = labels;
+  EXPECT_EQ(exchange_chain_stretches(body, take, nullptr, without.data(), tolerance, 0.08), 0);
+  EXPECT_EQ(exchange_chain_stretches(body, take, fragments.data(), labels.data(), tolerance, 0.08), 1);
+  EXPECT_EQ(labels, right);
+}
+
+}  // namespace
+}  // namespace mocaplabel::robust
