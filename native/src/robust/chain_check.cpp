@@ -6,9 +6,12 @@
 namespace mocaplabel::robust {
 namespace {
 
-// A stretch shorter than this is too few frames to outvote a pose where the
-// wrist happens to sit at the upper arm's length from the shoulder.
-constexpr Index kMinStretch = 10;
+// Frames with evidence a stretch needs: fewer cannot outvote a pose where
+// the wrist happens to sit at the upper arm's length from the shoulder.
+// Short, because a raw tracker's trajectories in a gappy take can be a few
+// frames long and each may carry the exchange (and its votes are nearly
+// all or nothing).
+constexpr Index kMinStretch = 4;
 // A frame votes when the labels miss the distances by more than a rigid
 // distance may (the length tolerance, not the joint's looser one) and the
 // exchange keeps them four times better, as in exchange_by_neighbours; most
