@@ -42,6 +42,11 @@ void Tracker::stage_rigid_fill(size_t set_index) {
   edges_.clear();
   std::vector<int> rows;
   const double g2 = gate * gate;
+  // A point held by another segment's marker that none of its own mates
+  // confirms may be this hidden marker's: an acromion's point that took the
+  // elbow's label while the arm was hidden sits exactly where the torso's
+  // visible markers put the acromion, and nothing holds the elbow there.
+  std::vector<std::pair<int, int>> taken;  // (point, its holder) offered to the fill
   for (int i : missing) {
     const int m = set.markers[static_cast<size_t>(i)];
     predicted_[m] = pose.apply(set.shape.row(i).transpose());
@@ -50,11 +55,15 @@ void Tracker::stage_rigid_fill(size_t set_index) {
     fill_gate_of_[static_cast<size_t>(m)] = gate;
     rows.push_back(m);
     for (Index p = 0; p < frame_.size(); ++p) {
-      if (marker_of_point_[static_cast<size_t>(p)] >= 0) continue;
+      const int holder = marker_of_point_[static_cast<size_t>(p)];
+      if (holder >= 0 && (own_marker(set, holder) || !unconfirmed(holder))) continue;
       const double d2 = (frame_.xyz.row(p).transpose() - predicted_[m]).squaredNorm() / g2;
-      if (d2 < 1.0) edges_.push_back({m, static_cast<int>(p), d2});
+      if (d2 >= 1.0) continue;
+      edges_.push_back({m, static_cast<int>(p), d2});
+      if (holder >= 0) taken.push_back({static_cast<int>(p), holder});
     }
   }
+  for (const auto& [p, holder] : taken) marker_of_point_[static_cast<size_t>(p)] = -1;
   assign_components(rows, 1);
   // The rigid fit may lean on a parent marker across a joint: keep only
   // matches whose distances to the segment's own markers hold.
@@ -65,6 +74,36 @@ void Tracker::stage_rigid_fill(size_t set_index) {
     marker_of_point_[static_cast<size_t>(p)] = -1;
     conf_[static_cast<size_t>(m)] = 0.0f;
   }
+  // A holder whose point went to the hidden marker is hidden now (its own
+  // segment re-finds it later in this frame); otherwise it keeps its point.
+  for (const auto& [p, holder] : taken) {
+    if (point_of_marker_[static_cast<size_t>(holder)] != p) continue;  // already settled
+    const int now = marker_of_point_[static_cast<size_t>(p)];
+    if (now >= 0 && now != holder) {
+      point_of_marker_[static_cast<size_t>(holder)] = -1;
+      conf_[static_cast<size_t>(holder)] = 0.0f;
+      tracked_[static_cast<size_t>(holder)] = 0;
+    } else {
+      marker_of_point_[static_cast<size_t>(p)] = holder;
+    }
+  }
+}
+
+bool Tracker::own_marker(const FitSet& set, int marker) {
+  for (int i = 0; i < set.own; ++i)
+    if (set.markers[static_cast<size_t>(i)] == marker) return true;
+  return false;
+}
+
+bool Tracker::unconfirmed(int marker) const {
+  const int p = point_of_marker_[static_cast<size_t>(marker)];
+  for (const auto& n : body_.neighbours()[static_cast<size_t>(marker)]) {
+    const int q = point_of_marker_[static_cast<size_t>(n.marker)];
+    if (q < 0 || n.across_joint) continue;
+    const double d = (frame_.xyz.row(p) - frame_.xyz.row(q)).norm();
+    if (std::abs(d - n.length) <= tolerance(n)) return false;
+  }
+  return true;
 }
 
 void Tracker::verify_segment(size_t set_index, Index t, int dir) {

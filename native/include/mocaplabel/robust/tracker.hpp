@@ -79,6 +79,10 @@ class Tracker {
   double tolerance(const Neighbour& n) const;
   // Whether a point for `marker` keeps its distances to the labeled markers of its own segment.
   bool distances_agree(int marker, Index row) const;
+  // Whether no labeled marker of `marker`'s own segment confirms its point
+  // (every distance within its own segment unchecked or broken).
+  bool unconfirmed(int marker) const;
+  static bool own_marker(const FitSet& set, int marker);
   // Solves the gated matches in edges_ for `rows`, component by component.
   void assign_components(const std::vector<int>& rows, int stage);
   void commit(Index t, const SweepOutput& out);

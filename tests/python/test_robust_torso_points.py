@@ -1,0 +1,52 @@
+"""A torso point must not carry an arm label (skips without ../shared/data).
+
+In the lab's running take from its static trial, 5 % gaps: while the left arm was hidden, the
+left acromion's point took the elbow's label (from distances across the shoulder alone), and the
+torso's rigid fill then found nothing free where the acromion was: the slide lasted 72 frames and
+the second sweep, seeded from those labels, kept it (99.14 % right). The torso's visible markers
+put the acromion exactly on that point, and no mate of the elbow confirms it there, so the fill
+takes the point back."""
+
+import numpy as np
+import pytest
+
+from mocaplabel import io, labeling, scenarios, scoring
+from mocaplabel.markerset import load_markerset
+from mocaplabel.template import model_from_capture
+
+# The take names both wrist pairs the other way round from the static trial (by their distances
+# to the elbow; bench/label_convention.py shows it): scored in the static trial's naming.
+WRIST_PAIRS = [("R.Wrist.Med", "R.Wrist.Lat"), ("L.Wrist.Med", "L.Wrist.Lat")]
+TORSO = ["Sternum", "R.Acromium", "L.Acromium"]
+ARM = ["L.Bicep", "L.Elbow", "L.Wrist.Med", "L.Wrist.Lat", "R.Bicep", "R.Elbow", "R.Wrist.Med", "R.Wrist.Lat"]
+
+
+def read(path):
+    capture = io.read_capture(str(path))
+    capture.points[(capture.points == 0.0).all(axis=2)] = np.nan  # OpenSim writes a marker never seen as zeros
+    return capture
+
+
+@pytest.mark.parametrize("draw", [2, 10])  # the bench's gaps draws (2027, k) where the slide showed
+def test_an_acromion_point_does_not_keep_the_elbow_label(shared_data, draw):
+    folder = shared_data / "opensim"
+    markerset = load_markerset(str(folder / "full_body_41.markerset.json"))
+    names = list(markerset.marker_names)
+    run = read(folder / "subject02_running.trc")
+    model = model_from_capture(markerset, read(folder / "subject02_static.trc"))
+    order = list(range(len(names)))
+    for a, b in WRIST_PAIRS:
+        order[names.index(a)], order[names.index(b)] = names.index(b), names.index(a)
+    truth = scenarios.truth_from_capture(run, markerset)[:, order]
+    rng = np.random.default_rng((2027, draw))
+    raw = scenarios.make_raw(scenarios.random_gaps(truth, 0.05, 1, 10, rng=rng), rng)
+    lab = labeling.label_points(model, raw.points, fragments=raw.fragments, up_axis=run.up_axis)
+    present = np.isfinite(raw.points).all(axis=2)
+    torso_points = present & np.isin(raw.truth_labels, [names.index(n) for n in TORSO])
+    arm_labels = np.isin(lab.labels, [names.index(n) for n in ARM])
+    assert (torso_points & arm_labels).sum() == 0
+    acromion = present & (raw.truth_labels == names.index("L.Acromium"))
+    right = (lab.labels[acromion] == names.index("L.Acromium")).mean()
+    assert right >= 0.99, f"L.Acromium right on {right:.2%} of its samples"
+    s = scoring.score(lab.labels, raw.truth_labels, present, len(names))
+    assert s.marker_accuracy >= 0.99, s.summary()
