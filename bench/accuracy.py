@@ -116,12 +116,11 @@ SEED = 2026
 
 
 def read(path, names="labels"):
-    """A capture via mocaplabel.io; samples exactly at the origin are missing markers (OpenSim
-    writes a marker it never saw as zeros: subject02_running's L.Bicep is (0, 0, 0) throughout)."""
+    """A capture via mocaplabel.io (whose readers already take a sample exactly at the origin as a
+    missing marker: OpenSim writes subject02_running's never-seen L.Bicep as (0, 0, 0))."""
     from mocaplabel import io  # the readers: imported late so --help works without them
 
     capture = io.read_capture(str(path))
-    capture.points[(capture.points == 0.0).all(axis=2)] = np.nan
     if names == "descriptions":
         capture.labels = list(capture.meta["descriptions"])
     return capture
@@ -307,15 +306,13 @@ class _Z_UP:  # stands in for a capture where only the up axis is read
     up_axis = "Z"
 
 
-def run_take(row, capture, markerset, templates, scenario_names, kinds, methods, seeds, arm_segments=ARM_SEGMENTS,
-             renamed=None):
+def run_take(row, capture, truth, markerset, templates, scenario_names, kinds, methods, seeds,
+             arm_segments=ARM_SEGMENTS, renamed=None):
     """Every scenario of one take with the templates asked for (templates: "same", "other", "own";
     "other" only where the take has another subject's static trial); ``renamed``: the marker index
-    map that puts the take's labels into its static trial's naming (see reference_naming)."""
+    map that puts the take's labels into its static trial's naming (see reference_naming), already
+    applied to ``truth`` (the take in marker-set order); kept to score against the labels as recorded."""
     names = list(markerset.marker_names)
-    truth = scenarios.truth_from_capture(capture, markerset)
-    if renamed is not None:
-        truth = truth[:, renamed]
     for name in scenario_names:
         k = SCENARIOS.index(name)  # a scenario's draws do not depend on which others run
         static = templates.get("other" if name == "other" else "same")
@@ -375,7 +372,8 @@ def opensim_takes(folder, scenario_names, kinds, methods, seeds):
         if renamed is not None:
             truth = truth[:, renamed]
         templates["own"] = own_labels_model(markerset, truth, templates["same"])
-        run_take(motion[:-4], capture, markerset, templates, scenario_names, kinds, methods, seeds, renamed=renamed)
+        run_take(motion[:-4], capture, truth, markerset, templates, scenario_names, kinds, methods, seeds,
+                 renamed=renamed)
 
 
 def trimmed(capture, markerset):
@@ -411,7 +409,7 @@ def c3d_takes(folder, scenario_names, kinds, methods, seeds):
             templates["other"] = own_labels_model(markerset, other_truth, None)
             templates["other_kind"] = "take"
         wanted = [s for s in scenario_names if (s != "other" or other) and (only is None or s in only)]
-        run_take(row, capture, markerset, templates, wanted, kinds, methods, seeds, arm_segments, renamed)
+        run_take(row, capture, truth, markerset, templates, wanted, kinds, methods, seeds, arm_segments, renamed)
 
 
 def main(argv=None) -> int:

@@ -63,7 +63,6 @@ def test_the_running_take_names_both_wrist_pairs_the_other_way_round(shared_data
 
     def pairs(motion, static):
         capture = io.read_capture(str(folder / motion))
-        capture.points[(capture.points == 0.0).all(axis=2)] = np.nan  # OpenSim's zeros: never seen
         model = model_from_capture(markerset, io.read_capture(str(folder / static)))
         found = label_convention.named_other_way(scenarios.truth_from_capture(capture, markerset), model.rest,
                                                  markerset)

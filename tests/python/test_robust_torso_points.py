@@ -7,6 +7,9 @@ the second sweep, seeded from those labels, kept it (99.14 % right). The torso's
 put the acromion exactly on that point, and no mate of the elbow confirms it there, so the fill
 takes the point back."""
 
+import pathlib
+import sys
+
 import numpy as np
 import pytest
 
@@ -14,17 +17,11 @@ from mocaplabel import io, labeling, scenarios, scoring
 from mocaplabel.markerset import load_markerset
 from mocaplabel.template import model_from_capture
 
-# The take names both wrist pairs the other way round from the static trial (by their distances
-# to the elbow; bench/label_convention.py shows it): scored in the static trial's naming.
-WRIST_PAIRS = [("R.Wrist.Med", "R.Wrist.Lat"), ("L.Wrist.Med", "L.Wrist.Lat")]
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "bench"))
+import label_convention  # noqa: E402  (a bench module: the take's naming, as the bench scores it)
+
 TORSO = ["Sternum", "R.Acromium", "L.Acromium"]
 ARM = ["L.Bicep", "L.Elbow", "L.Wrist.Med", "L.Wrist.Lat", "R.Bicep", "R.Elbow", "R.Wrist.Med", "R.Wrist.Lat"]
-
-
-def read(path):
-    capture = io.read_capture(str(path))
-    capture.points[(capture.points == 0.0).all(axis=2)] = np.nan  # OpenSim writes a marker never seen as zeros
-    return capture
 
 
 @pytest.mark.parametrize("draw", [2, 10])  # the bench's gaps draws (2027, k) where the slide showed
@@ -32,12 +29,13 @@ def test_an_acromion_point_does_not_keep_the_elbow_label(shared_data, draw):
     folder = shared_data / "opensim"
     markerset = load_markerset(str(folder / "full_body_41.markerset.json"))
     names = list(markerset.marker_names)
-    run = read(folder / "subject02_running.trc")
-    model = model_from_capture(markerset, read(folder / "subject02_static.trc"))
-    order = list(range(len(names)))
-    for a, b in WRIST_PAIRS:
-        order[names.index(a)], order[names.index(b)] = names.index(b), names.index(a)
-    truth = scenarios.truth_from_capture(run, markerset)[:, order]
+    run = io.read_capture(str(folder / "subject02_running.trc"))
+    model = model_from_capture(markerset, io.read_capture(str(folder / "subject02_static.trc")))
+    truth = scenarios.truth_from_capture(run, markerset)
+    # the take names both wrist pairs the other way round from the static trial: scored, as the
+    # bench scores it, in the static trial's naming
+    pairs = label_convention.named_other_way(truth, model.rest, markerset)
+    truth = truth[:, label_convention.renaming(pairs, len(names))]
     rng = np.random.default_rng((2027, draw))
     raw = scenarios.make_raw(scenarios.random_gaps(truth, 0.05, 1, 10, rng=rng), rng)
     lab = labeling.label_points(model, raw.points, fragments=raw.fragments, up_axis=run.up_axis)
