@@ -1,4 +1,5 @@
-// The stretch-level check for chains of one-marker segments: a trunk with
+// The stretch-level checks for chains of one-marker segments and for two
+// markers of one segment: a trunk with
 // three markers, an upper arm with only the elbow, a forearm with only the
 // wrist. Elbow and wrist exchanged after a gap leave every distance of
 // their own segments as it was (one marker each); only the shoulder-elbow
@@ -110,6 +111,35 @@ TEST(RobustChainCheck, AnExchangeWhereBothStayedSeenIsFoundByTheFragments) {
   std::vector<std::int32_t> without = labels;
   EXPECT_EQ(exchange_chain_stretches(body, take, nullptr, without.data(), tolerance, 0.08), 0);
   EXPECT_EQ(exchange_chain_stretches(body, take, fragments.data(), labels.data(), tolerance, 0.08), 1);
+  EXPECT_EQ(labels, right);
+}
+
+// Two trunk markers exchanged from frame 30 on (after both were hidden):
+// the chain check knows only one-marker segments; the set check undoes it
+// from the distances to the shoulder marker, and leaves right labels alone.
+TEST(RobustChainCheck, TwoMarkersOfOneSegmentExchangedOverAStretchAreUndone) {
+  const SkeletonModel model = arm_model();
+  const BodyModel body(model);
+  std::mt19937 rng(7);
+  std::vector<float> xyz = arm_take(model, rng);
+  std::vector<std::int32_t> right = right_labels();
+  for (int f = 27; f < 30; ++f)
+    for (int m : {1, 2}) {
+      for (int c = 0; c < 3; ++c) xyz[static_cast<size_t>((f * kMarkers + m) * 3 + c)] = std::nanf("");
+      right[static_cast<size_t>(f * kMarkers + m)] = -1;
+    }
+  std::vector<std::int32_t> labels = right;
+  for (int f = 30; f < kFrames; ++f) {
+    labels[static_cast<size_t>(f * kMarkers + 1)] = 2;
+    labels[static_cast<size_t>(f * kMarkers + 2)] = 1;
+  }
+  const PointFrames take{xyz.data(), kFrames, kMarkers};
+  const double tolerance = 0.012 * body.height();
+  std::vector<std::int32_t> chain = labels;
+  EXPECT_EQ(exchange_chain_stretches(body, take, nullptr, chain.data(), tolerance, 0.08), 0);
+  EXPECT_EQ(exchange_set_stretches(body, take, nullptr, labels.data(), tolerance, 0.08), 1);
+  EXPECT_EQ(labels, right);
+  EXPECT_EQ(exchange_set_stretches(body, take, nullptr, labels.data(), tolerance, 0.08), 0);
   EXPECT_EQ(labels, right);
 }
 

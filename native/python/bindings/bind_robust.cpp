@@ -47,6 +47,10 @@ void define_robust(py::module_& m) {
                      "Over each stretch of frames where both are labeled, undo an exchange of the labels of two "
                      "one-marker segments joined by a joint (elbow and wrist) when the distances to the markers "
                      "around them fit clearly better exchanged (default True).")
+      .def_readwrite("pair_check", &RobustParams::pair_check,
+                     "Over each stretch of frames where both are labeled, undo an exchange of the labels of two "
+                     "markers of one segment when the distances to the markers around them fit clearly better "
+                     "exchanged (default True).")
       .def_readwrite("shape_merge", &RobustParams::shape_merge,
                      "Where the two sweeps label a segment differently in a frame, take the sweep whose labels fit "
                      "the segment's measured shape far better (default True).")

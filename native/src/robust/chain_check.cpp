@@ -39,11 +39,21 @@ std::vector<Pair> chain_pairs(const BodyModel& body) {
   return out;
 }
 
-}  // namespace
+// Every two markers of one fit set (own or borrowed), once each.
+std::vector<Pair> set_pairs(const BodyModel& body) {
+  std::vector<Pair> out;
+  for (const auto& set : body.fit_sets())
+    for (size_t i = 0; i < set.markers.size(); ++i)
+      for (size_t j = i + 1; j < set.markers.size(); ++j) {
+        const int a = std::min(set.markers[i], set.markers[j]), b = std::max(set.markers[i], set.markers[j]);
+        if (std::none_of(out.begin(), out.end(), [&](const Pair& p) { return p.a == a && p.b == b; }))
+          out.push_back({a, b});
+      }
+  return out;
+}
 
-int exchange_chain_stretches(const BodyModel& body, const PointFrames& take, const std::int32_t* fragments,
-                             std::int32_t* labels, double tolerance, double slack) {
-  const std::vector<Pair> pairs = chain_pairs(body);
+int exchange_stretches(const std::vector<Pair>& pairs, const BodyModel& body, const PointFrames& take,
+                       const std::int32_t* fragments, std::int32_t* labels, double tolerance, double slack) {
   if (pairs.empty()) return 0;
   const auto& neighbours = body.neighbours();
   auto tol = [&](const Neighbour& n) {
@@ -126,6 +136,18 @@ int exchange_chain_stretches(const BodyModel& body, const PointFrames& take, con
   }
   for (size_t k = 0; k < pairs.size(); ++k) close(k, take.frames);
   return exchanged;
+}
+
+}  // namespace
+
+int exchange_chain_stretches(const BodyModel& body, const PointFrames& take, const std::int32_t* fragments,
+                             std::int32_t* labels, double tolerance, double slack) {
+  return exchange_stretches(chain_pairs(body), body, take, fragments, labels, tolerance, slack);
+}
+
+int exchange_set_stretches(const BodyModel& body, const PointFrames& take, const std::int32_t* fragments,
+                           std::int32_t* labels, double tolerance, double slack) {
+  return exchange_stretches(set_pairs(body), body, take, fragments, labels, tolerance, slack);
 }
 
 }  // namespace mocaplabel::robust

@@ -160,6 +160,8 @@ void label_piece(const BodyModel& templ, const PointFrames& take, const std::int
   if (params.mirror_check) exchange_mirrored_frames(body, take, labels);
   if (params.chain_check)
     exchange_chain_stretches(scaled, take, fragments, labels, params.length_tolerance * body.height(), params.length_slack);
+  if (params.pair_check)
+    exchange_set_stretches(scaled, take, fragments, labels, params.length_tolerance * body.height(), params.length_slack);
 }
 
 }  // namespace

@@ -3,7 +3,9 @@
 // segment, so an elbow and a wrist exchanged after both were hidden (each
 // took the other's point when they came back) stay exchanged. The distances
 // to the markers around them tell: the point labeled elbow sits at the upper
-// arm's length from the shoulder, a wrist mostly does not.
+// arm's length from the shoulder, a wrist mostly does not. The same check
+// runs for every two markers of one fit set: the take-level checks undo an
+// exchange of the whole take, not one that a gap started and the next ended.
 #pragma once
 
 #include <cstdint>
@@ -25,5 +27,9 @@ namespace mocaplabel::robust {
 // spread of the distance when larger). Returns how many stretches were exchanged.
 int exchange_chain_stretches(const BodyModel& body, const PointFrames& take, const std::int32_t* fragments,
                              std::int32_t* labels, double tolerance, double slack);
+
+// The same stretch check for every two markers of one fit set.
+int exchange_set_stretches(const BodyModel& body, const PointFrames& take, const std::int32_t* fragments,
+                           std::int32_t* labels, double tolerance, double slack);
 
 }  // namespace mocaplabel::robust
