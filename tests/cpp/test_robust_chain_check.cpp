@@ -143,5 +143,40 @@ TEST(RobustChainCheck, TwoMarkersOfOneSegmentExchangedOverAStretchAreUndone) {
   EXPECT_EQ(labels, right);
 }
 
+// A rigid four-marker segment whose markers b and c differ by 2.5 cm in
+// their distance to a: exchanged, every distance stays within the length
+// tolerance, so no frame votes; summed over the 40 frames the exchanged
+// labels fit far better, and the sums undo it.
+TEST(RobustChainCheck, AnExchangeWithinTheToleranceIsUndoneByTheStretchSums) {
+  MarkerSet set("block", {"block"}, {-1}, {"a", "b", "c", "d"}, {0, 0, 0, 0});
+  Positions rest(4, 3);
+  rest << 0.0, 0.0, 1.0, 0.1, 0.0, 1.0, 0.0, 0.125, 1.0, 0.05, 0.05, 1.1;
+  const BodyModel body(SkeletonModel(set, rest));
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> angle(-3.14159, 3.14159), place(-1.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 0.002);
+  const int frames = 60;
+  std::vector<float> xyz;
+  std::vector<std::int32_t> right, labels;
+  for (int f = 0; f < frames; ++f) {
+    const Eigen::Matrix3d turn = Eigen::AngleAxisd(angle(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Vector3d shift(place(rng), place(rng), 0.0);
+    for (int m = 0; m < 4; ++m) {
+      const Eigen::Vector3d x = turn * rest.row(m).transpose() + shift;
+      for (int c = 0; c < 3; ++c) xyz.push_back(static_cast<float>(x(c) + noise(rng)));
+      const bool hidden = f == 19 && (m == 1 || m == 2);
+      if (hidden)
+        for (int c = 0; c < 3; ++c) xyz[xyz.size() - 3 + static_cast<size_t>(c)] = std::nanf("");
+      right.push_back(hidden ? -1 : m);
+      labels.push_back(hidden ? -1 : f >= 20 && m == 1 ? 2 : f >= 20 && m == 2 ? 1 : m);
+    }
+  }
+  const PointFrames take{xyz.data(), frames, 4};
+  EXPECT_EQ(exchange_set_stretches(body, take, nullptr, labels.data(), 0.02, 0.08), 1);
+  EXPECT_EQ(labels, right);
+  EXPECT_EQ(exchange_set_stretches(body, take, nullptr, labels.data(), 0.02, 0.08), 0);
+  EXPECT_EQ(labels, right);
+}
+
 }  // namespace
 }  // namespace mocaplabel::robust

@@ -18,6 +18,17 @@ constexpr Index kMinStretch = 4;
 // of the stretch's frames with a neighbour labeled must vote.
 constexpr double kRatio = 0.25;
 constexpr double kMajority = 0.6;
+// A long stretch can also be judged by its sums: a pair whose exchange
+// moves each distance by less than the tolerance (shank markers a few
+// centimetres apart) never votes frame by frame, but over many frames
+// the exchanged labels fit clearly better or not. The sums count the
+// marker's own segment only, in tolerances squared: exchanged, they must
+// fall to a tenth, from a mean of at least a quarter (right labels stay
+// near the noise). A pair whose exchange fits only twice better (a
+// template of another build) stays.
+constexpr Index kMinSumStretch = 10;
+constexpr double kSumRatio = 0.1;
+constexpr double kSumBroken = 0.25;
 
 struct Pair {
   int a, b;
@@ -84,10 +95,28 @@ int exchange_stretches(const std::vector<Pair>& pairs, const BodyModel& body, co
     }
     return e;
   };
+  // The same for the sums, to the neighbours on the marker's own segment
+  // only: distances across a joint follow the pose, and summed over a
+  // stretch they would outweigh the rigid ones. (Lengths measured on the
+  // first sweep, with spreads to admit the steady joint distances, were
+  // tried: more exchanged wrongly.)
+  auto steady_error_at = [&](Index f, int m, Index s, int skip, double* floor) {
+    double e = 0.0;
+    const Eigen::Vector3d x = take.at(f, s);
+    for (const auto& n : neighbours[static_cast<size_t>(m)]) {
+      const Index t = slot_of[static_cast<size_t>(n.marker)];
+      if (n.marker == skip || t < 0 || n.across_joint) continue;
+      const double q = ((x - take.at(f, t)).norm() - n.length) / (tolerance + slack * n.length);
+      e += q * q;
+      *floor += 1.0;
+    }
+    return e;
+  };
   // Per pair: the first frame of the open stretch (-1: none), its votes and
   // its frames with evidence (a neighbour other than the pair's labeled).
   std::vector<Index> begin(pairs.size(), -1);
   std::vector<int> votes(pairs.size(), 0), seen(pairs.size(), 0);
+  std::vector<double> sum_now(pairs.size(), 0.0), sum_swapped(pairs.size(), 0.0), sum_floor(pairs.size(), 0.0);
   // The fragments the pair's labels were on in the frame before (-1: none).
   std::vector<std::int32_t> frag_a(pairs.size(), -1), frag_b(pairs.size(), -1);
   auto fragment = [&](Index f, Index s) { return fragments ? fragments[f * take.points + s] : std::int32_t{-1}; };
@@ -95,7 +124,10 @@ int exchange_stretches(const std::vector<Pair>& pairs, const BodyModel& body, co
   auto close = [&](size_t k, Index end) {
     const Pair& p = pairs[k];
     const Index b0 = begin[k];
-    if (b0 >= 0 && seen[k] >= kMinStretch && votes[k] >= kMajority * seen[k]) {
+    const bool by_votes = seen[k] >= kMinStretch && votes[k] >= kMajority * seen[k];
+    const bool by_sums = seen[k] >= kMinSumStretch && sum_swapped[k] < kSumRatio * sum_now[k] &&
+                         sum_now[k] > kSumBroken * sum_floor[k];
+    if (b0 >= 0 && (by_votes || by_sums)) {
       for (Index f = b0; f < end; ++f)
         for (Index s = 0; s < take.points; ++s) {
           std::int32_t& l = labels[f * take.points + s];
@@ -106,6 +138,7 @@ int exchange_stretches(const std::vector<Pair>& pairs, const BodyModel& body, co
     }
     begin[k] = -1;
     votes[k] = seen[k] = 0;
+    sum_now[k] = sum_swapped[k] = sum_floor[k] = 0.0;
   };
   // A stretch is exchanged when it closes, in frames before the current one:
   // the current frame's slots stay right.
@@ -131,6 +164,10 @@ int exchange_stretches(const std::vector<Pair>& pairs, const BodyModel& body, co
       const double swapped = error_at(f, p.a, sb, p.b, &unused) + error_at(f, p.b, sa, p.a, &unused);
       if (floor == 0.0) continue;
       ++seen[k];
+      double rigid_floor = 0.0;
+      sum_now[k] += steady_error_at(f, p.a, sa, p.b, &rigid_floor) + steady_error_at(f, p.b, sb, p.a, &rigid_floor);
+      sum_swapped[k] += steady_error_at(f, p.a, sb, p.b, &unused) + steady_error_at(f, p.b, sa, p.a, &unused);
+      sum_floor[k] += rigid_floor;
       if (now > floor && swapped < kRatio * now) ++votes[k];
     }
   }
