@@ -94,6 +94,14 @@ void sweep(Tracker& tracker, Index from, Index to_fwd, Index to_bwd, const Sweep
   }
 }
 
+RigidFragmentOptions rigid_options(const RobustParams& params, const BodyModel& body) {
+  RigidFragmentOptions rigid;
+  rigid.tolerance = params.length_tolerance * body.height();
+  rigid.min_frames = std::max<Index>(kRigidMinFrames, 2 * params.confirm_frames);
+  rigid.confidence = kRigidConfidence;
+  return rigid;
+}
+
 void require(bool ok, const std::string& what) {
   if (!ok) throw InvalidArgument("RobustParams." + what);
 }
@@ -128,13 +136,8 @@ void label_piece(const BodyModel& templ, const PointFrames& take, const std::int
   if (params.mirror_check) exchange_by_chirality(body, take, first.labels);
 
   if (params.backward_pass && take.frames > 1) {
-    if (params.rigid_fragments && fragments) {
-      RigidFragmentOptions rigid;
-      rigid.tolerance = params.length_tolerance * body.height();
-      rigid.min_frames = std::max<Index>(kRigidMinFrames, 2 * params.confirm_frames);
-      rigid.confidence = kRigidConfidence;
-      adopt_rigid_fragments(body, take, fragments, rigid, first.labels, first.confidence);
-    }
+    if (params.rigid_fragments && fragments)
+      adopt_rigid_fragments(body, take, fragments, rigid_options(params, body), first.labels, first.confidence);
     if (params.refine_geometry)
       measure_subject_geometry(body, take, first.labels, first.confidence, kGeometryConfidence);
     const size_t cells = static_cast<size_t>(take.frames * take.points);
@@ -162,6 +165,11 @@ void label_piece(const BodyModel& templ, const PointFrames& take, const std::int
     exchange_chain_stretches(scaled, take, fragments, labels, params.length_tolerance * body.height(), params.length_slack);
   if (params.pair_check)
     exchange_set_stretches(scaled, take, fragments, labels, params.length_tolerance * body.height(), params.length_slack);
+  // Once more on the final labels: a marker whose label sat on another
+  // marker's point over the take (the bicep's point labeled elbow, the
+  // elbow's own point free) takes the free fragment that keeps its distances.
+  if (params.backward_pass && params.rigid_fragments && fragments)
+    adopt_rigid_fragments(scaled, take, fragments, rigid_options(params, body), labels, conf);
 }
 
 }  // namespace
