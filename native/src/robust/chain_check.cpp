@@ -29,6 +29,9 @@ constexpr double kMajority = 0.6;
 constexpr Index kMinSumStretch = 10;
 constexpr double kSumRatio = 0.1;
 constexpr double kSumBroken = 0.25;
+// A frame whose labels miss their distances by a quarter of the tolerance
+// or less (in the mean square) counts for the labels as they are.
+constexpr double kQuiet = 0.0625;
 
 struct Pair {
   int a, b;
@@ -50,16 +53,19 @@ std::vector<Pair> chain_pairs(const BodyModel& body) {
   return out;
 }
 
-// Every two markers of one fit set (own or borrowed), once each.
+// Every two markers of one fit set (own or borrowed), once each, but the
+// chain pairs (the chain check's).
 std::vector<Pair> set_pairs(const BodyModel& body) {
-  std::vector<Pair> out;
+  std::vector<Pair> out = chain_pairs(body);
+  const size_t chains = out.size();
   for (const auto& set : body.fit_sets())
     for (size_t i = 0; i < set.markers.size(); ++i)
       for (size_t j = i + 1; j < set.markers.size(); ++j) {
         const int a = std::min(set.markers[i], set.markers[j]), b = std::max(set.markers[i], set.markers[j]);
-        if (std::none_of(out.begin(), out.end(), [&](const Pair& p) { return p.a == a && p.b == b; }))
+        if (std::none_of(out.begin(), out.end(), [&](const Pair& p) { return (p.a == a && p.b == b) || (p.a == b && p.b == a); }))
           out.push_back({a, b});
       }
+  out.erase(out.begin(), out.begin() + static_cast<long>(chains));
   return out;
 }
 
@@ -81,36 +87,49 @@ int exchange_stretches(const std::vector<Pair>& pairs, const BodyModel& body, co
     }
   };
   // Squared, tolerance-scaled distance errors of marker m placed at slot s,
-  // to its labeled neighbours other than `skip`.
-  auto error_at = [&](Index f, int m, Index s, int skip, double* floor) {
-    double e = 0.0;
-    const Eigen::Vector3d x = take.at(f, s);
-    for (const auto& n : neighbours[static_cast<size_t>(m)]) {
-      const Index t = slot_of[static_cast<size_t>(n.marker)];
-      if (n.marker == skip || t < 0) continue;
-      const double q = ((x - take.at(f, t)).norm() - n.length) / tol(n);
-      e += q * q;
-      const double r = tolerance / tol(n);
-      *floor += r * r;
-    }
-    return e;
+  // to its labeled neighbours other than `skip`, with the floor (what errors
+  // of one tolerance would add); `steady`: the same to the neighbours on
+  // the marker's own segment only, for the sums (distances across a joint
+  // follow the pose, and summed over a stretch they would outweigh the
+  // rigid ones; lengths measured on the first sweep, with spreads to admit
+  // the steady joint distances, were tried: more exchanged wrongly).
+  struct Errors {
+    double all = 0.0, floor = 0.0, steady = 0.0, steady_floor = 0.0;
   };
-  // The same for the sums, to the neighbours on the marker's own segment
-  // only: distances across a joint follow the pose, and summed over a
-  // stretch they would outweigh the rigid ones. (Lengths measured on the
-  // first sweep, with spreads to admit the steady joint distances, were
-  // tried: more exchanged wrongly.)
-  auto steady_error_at = [&](Index f, int m, Index s, int skip, double* floor) {
-    double e = 0.0;
+  // only: every neighbour but `skip` (-1: none), or only `skip`'s entries.
+  auto add_errors = [&](Index f, int m, Index s, int skip, Errors& e, bool only = false) {
     const Eigen::Vector3d x = take.at(f, s);
     for (const auto& n : neighbours[static_cast<size_t>(m)]) {
       const Index t = slot_of[static_cast<size_t>(n.marker)];
-      if (n.marker == skip || t < 0 || n.across_joint) continue;
-      const double q = ((x - take.at(f, t)).norm() - n.length) / (tolerance + slack * n.length);
-      e += q * q;
-      *floor += 1.0;
+      if ((n.marker == skip) != only || t < 0) continue;
+      const double off = (x - take.at(f, t)).norm() - n.length;
+      const double q = off / tol(n), r = tolerance / tol(n);
+      e.all += q * q;
+      e.floor += r * r;
+      if (n.across_joint) continue;
+      const double qs = off / (tolerance + slack * n.length);
+      e.steady += qs * qs;
+      e.steady_floor += 1.0;
     }
-    return e;
+  };
+  // Per frame, each marker's errors at its own point to every labeled
+  // neighbour, computed once (a marker is in several pairs): the pair's
+  // "as labeled" errors are these less the term of the pair's other marker.
+  std::vector<Errors> own(static_cast<size_t>(n_markers));
+  std::vector<Index> own_frame(static_cast<size_t>(n_markers), -1);
+  auto errors_as_labeled = [&](Index f, int m, Index s, int other, Errors& e) {
+    Errors& o = own[static_cast<size_t>(m)];
+    if (own_frame[static_cast<size_t>(m)] != f) {
+      o = Errors{};
+      add_errors(f, m, s, -1, o);
+      own_frame[static_cast<size_t>(m)] = f;
+    }
+    Errors term;
+    add_errors(f, m, s, other, term, true);
+    e.all += o.all - term.all;
+    e.floor += o.floor - term.floor;
+    e.steady += o.steady - term.steady;
+    e.steady_floor += o.steady_floor - term.steady_floor;
   };
   // Per pair: the first frame of the open stretch (-1: none), its votes and
   // its frames with evidence (a neighbour other than the pair's labeled).
@@ -159,16 +178,21 @@ int exchange_stretches(const std::vector<Pair>& pairs, const BodyModel& body, co
       frag_a[k] = fa;
       frag_b[k] = fb;
       if (begin[k] < 0) begin[k] = f;
-      double floor = 0.0, unused = 0.0;
-      const double now = error_at(f, p.a, sa, p.b, &floor) + error_at(f, p.b, sb, p.a, &floor);
-      const double swapped = error_at(f, p.a, sb, p.b, &unused) + error_at(f, p.b, sa, p.a, &unused);
-      if (floor == 0.0) continue;
+      Errors now, swapped;
+      errors_as_labeled(f, p.a, sa, p.b, now);
+      errors_as_labeled(f, p.b, sb, p.a, now);
+      if (now.floor < 1e-9) continue;  // no neighbour labeled (a difference, so not exactly 0)
+      if (now.all < kQuiet * now.floor) {
+        swapped = now;  // fits well as labeled: evidence for the labels (and the most frames: not worth the exchange's cost)
+      } else {
+        add_errors(f, p.a, sb, p.b, swapped);
+        add_errors(f, p.b, sa, p.a, swapped);
+      }
       ++seen[k];
-      double rigid_floor = 0.0;
-      sum_now[k] += steady_error_at(f, p.a, sa, p.b, &rigid_floor) + steady_error_at(f, p.b, sb, p.a, &rigid_floor);
-      sum_swapped[k] += steady_error_at(f, p.a, sb, p.b, &unused) + steady_error_at(f, p.b, sa, p.a, &unused);
-      sum_floor[k] += rigid_floor;
-      if (now > floor && swapped < kRatio * now) ++votes[k];
+      sum_now[k] += now.steady;
+      sum_swapped[k] += swapped.steady;
+      sum_floor[k] += now.steady_floor;
+      if (now.all > now.floor && swapped.all < kRatio * now.all) ++votes[k];
     }
   }
   for (size_t k = 0; k < pairs.size(); ++k) close(k, take.frames);
