@@ -137,45 +137,97 @@ TEST(RobustChainCheck, TwoMarkersOfOneSegmentExchangedOverAStretchAreUndone) {
   const double tolerance = 0.012 * body.height();
   std::vector<std::int32_t> chain = labels;
   EXPECT_EQ(exchange_chain_stretches(body, take, nullptr, chain.data(), tolerance, 0.08), 0);
-  EXPECT_EQ(exchange_set_stretches(body, take, nullptr, labels.data(), tolerance, 0.08), 1);
+  // (Two of the trunk triangle's sides are equal: a rotation may fit the
+  // exchanged labels better first, and the exchange pass undoes the rest.)
+  EXPECT_GE(exchange_set_stretches(body, take, nullptr, labels.data(), tolerance, 0.08), 1);
   EXPECT_EQ(labels, right);
   EXPECT_EQ(exchange_set_stretches(body, take, nullptr, labels.data(), tolerance, 0.08), 0);
   EXPECT_EQ(labels, right);
 }
 
-// A rigid four-marker segment whose markers b and c differ by 2.5 cm in
-// their distance to a: exchanged, every distance stays within the length
-// tolerance, so no frame votes; summed over the 40 frames the exchanged
-// labels fit far better, and the sums undo it.
-TEST(RobustChainCheck, AnExchangeWithinTheToleranceIsUndoneByTheStretchSums) {
+// A rigid four-marker segment (a, b, c, d) turned and moved at random, 2 mm
+// of noise, b and c hidden in frame 34; from frame 35 on the labels of
+// the markers in `moved` go round (the point of moved[i] labeled
+// moved[i + 1]), as after a gap. b and c differ by 2.5 cm in their
+// distance to a.
+struct BlockTake {
+  std::vector<float> xyz;
+  std::vector<std::int32_t> right, labels;
+};
+
+SkeletonModel block_model() {
   MarkerSet set("block", {"block"}, {-1}, {"a", "b", "c", "d"}, {0, 0, 0, 0});
   Positions rest(4, 3);
   rest << 0.0, 0.0, 1.0, 0.1, 0.0, 1.0, 0.0, 0.125, 1.0, 0.05, 0.05, 1.1;
-  const BodyModel body(SkeletonModel(set, rest));
-  std::mt19937 rng(8);
+  return SkeletonModel(set, rest);
+}
+
+BlockTake block_take(const SkeletonModel& model, const std::vector<int>& moved, unsigned seed) {
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<double> angle(-3.14159, 3.14159), place(-1.0, 1.0);
   std::normal_distribution<double> noise(0.0, 0.002);
-  const int frames = 60;
-  std::vector<float> xyz;
-  std::vector<std::int32_t> right, labels;
-  for (int f = 0; f < frames; ++f) {
+  const Eigen::MatrixX3d rest = model.rest();
+  BlockTake out;
+  for (int f = 0; f < kFrames; ++f) {
     const Eigen::Matrix3d turn = Eigen::AngleAxisd(angle(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
     const Eigen::Vector3d shift(place(rng), place(rng), 0.0);
     for (int m = 0; m < 4; ++m) {
       const Eigen::Vector3d x = turn * rest.row(m).transpose() + shift;
-      for (int c = 0; c < 3; ++c) xyz.push_back(static_cast<float>(x(c) + noise(rng)));
-      const bool hidden = f == 19 && (m == 1 || m == 2);
-      if (hidden)
-        for (int c = 0; c < 3; ++c) xyz[xyz.size() - 3 + static_cast<size_t>(c)] = std::nanf("");
-      right.push_back(hidden ? -1 : m);
-      labels.push_back(hidden ? -1 : f >= 20 && m == 1 ? 2 : f >= 20 && m == 2 ? 1 : m);
+      const bool hidden = f == 34 && (m == 1 || m == 2);
+      for (int c = 0; c < 3; ++c) out.xyz.push_back(hidden ? std::nanf("") : static_cast<float>(x(c) + noise(rng)));
+      out.right.push_back(hidden ? -1 : m);
+      int label = hidden ? -1 : m;
+      for (size_t i = 0; f >= 35 && i < moved.size(); ++i)
+        if (m == moved[i]) label = moved[(i + 1) % moved.size()];
+      out.labels.push_back(label);
     }
   }
-  const PointFrames take{xyz.data(), frames, 4};
-  EXPECT_EQ(exchange_set_stretches(body, take, nullptr, labels.data(), 0.02, 0.08), 1);
-  EXPECT_EQ(labels, right);
-  EXPECT_EQ(exchange_set_stretches(body, take, nullptr, labels.data(), 0.02, 0.08), 0);
-  EXPECT_EQ(labels, right);
+  return out;
+}
+
+// Exchanged, b and c keep every distance within the length tolerance, so
+// no frame votes; summed over the 25 frames the exchanged labels fit far
+// better, and the sums undo it.
+TEST(RobustChainCheck, AnExchangeWithinTheToleranceIsUndoneByTheStretchSums) {
+  const SkeletonModel model = block_model();
+  const BodyModel body(model);
+  BlockTake t = block_take(model, {1, 2}, 8);
+  const PointFrames take{t.xyz.data(), kFrames, 4};
+  EXPECT_EQ(exchange_set_stretches(body, take, nullptr, t.labels.data(), 0.02, 0.08), 1);
+  EXPECT_EQ(t.labels, t.right);
+  EXPECT_EQ(exchange_set_stretches(body, take, nullptr, t.labels.data(), 0.02, 0.08), 0);
+  EXPECT_EQ(t.labels, t.right);
+}
+
+// Three labels moved round (a's point labeled b, b's c, c's a): any exchange
+// of two leaves one wrong, the rotation back makes all three right.
+TEST(RobustChainCheck, ThreeLabelsMovedRoundOverAStretchAreTurnedBack) {
+  const SkeletonModel model = block_model();
+  const BodyModel body(model);
+  BlockTake t = block_take(model, {0, 1, 2}, 9);
+  const PointFrames take{t.xyz.data(), kFrames, 4};
+  EXPECT_GE(exchange_set_stretches(body, take, nullptr, t.labels.data(), 0.02, 0.08), 1);
+  EXPECT_EQ(t.labels, t.right);
+}
+
+// Labels wrong over most of the take (no gap broke the stretch) are the
+// take-level checks' to judge: the stretch check leaves them.
+TEST(RobustChainCheck, AStretchOverMostOfTheTakeIsLeftToTheTakeLevelChecks) {
+  const SkeletonModel model = block_model();
+  const BodyModel body(model);
+  BlockTake t = block_take(model, {1, 2}, 10);
+  for (int f = 0; f < 35; ++f)
+    for (int m = 1; m <= 2; ++m) {
+      std::int32_t& l = t.labels[static_cast<size_t>(f * 4 + m)];
+      if (l >= 0) l = 3 - m;  // exchanged from the start too: frames 0-33 and 35-59
+    }
+  const std::vector<std::int32_t> before = t.labels;
+  const PointFrames take{t.xyz.data(), kFrames, 4};
+  // Frames 0-33 (34 of 60) are one stretch, frames 35-59 another: the first
+  // is over half the take, the second is not.
+  EXPECT_EQ(exchange_set_stretches(body, take, nullptr, t.labels.data(), 0.02, 0.08), 1);
+  for (int f = 0; f < 34; ++f) EXPECT_EQ(t.labels[static_cast<size_t>(f * 4 + 1)], before[static_cast<size_t>(f * 4 + 1)]);
+  for (int f = 35; f < kFrames; ++f) EXPECT_EQ(t.labels[static_cast<size_t>(f * 4 + 1)], 1);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "mocaplabel/robust/chain_check.hpp"
 
 #include <algorithm>
+#include <array>
 #include <vector>
 
 namespace mocaplabel::robust {
@@ -33,43 +34,64 @@ constexpr double kSumBroken = 0.25;
 // or less (in the mean square) counts for the labels as they are.
 constexpr double kQuiet = 0.0625;
 
-struct Pair {
-  int a, b;
+// Markers whose labels a stretch may have moved round: the point labeled
+// m[i] is really m[i + 1] (cyclically). Two markers: an exchange.
+struct Group {
+  std::vector<int> m;
+  bool has(int marker) const { return std::find(m.begin(), m.end(), marker) != m.end(); }
+  int next(size_t i) const { return m[(i + 1) % m.size()]; }
 };
 
 // Pairs of one-marker segments joined by a fit set: the child's set borrows
 // the parent's only marker.
-std::vector<Pair> chain_pairs(const BodyModel& body) {
+std::vector<Group> chain_pairs(const BodyModel& body) {
   const auto& sets = body.fit_sets();
   const auto& set_of = body.fit_set_of_marker();
-  std::vector<Pair> out;
+  std::vector<Group> out;
   for (const auto& set : sets) {
     if (set.own != 1 || set.markers.size() != 2) continue;
     const int parent = set.markers[1];
     const int ps = set_of[static_cast<size_t>(parent)];
     if (ps < 0 || sets[static_cast<size_t>(ps)].own != 1) continue;
-    out.push_back({parent, set.markers[0]});
+    out.push_back({{parent, set.markers[0]}});
   }
   return out;
 }
 
 // Every two markers of one fit set (own or borrowed), once each, but the
 // chain pairs (the chain check's).
-std::vector<Pair> set_pairs(const BodyModel& body) {
-  std::vector<Pair> out = chain_pairs(body);
+std::vector<Group> set_pairs(const BodyModel& body) {
+  std::vector<Group> out = chain_pairs(body);
   const size_t chains = out.size();
   for (const auto& set : body.fit_sets())
     for (size_t i = 0; i < set.markers.size(); ++i)
       for (size_t j = i + 1; j < set.markers.size(); ++j) {
-        const int a = std::min(set.markers[i], set.markers[j]), b = std::max(set.markers[i], set.markers[j]);
-        if (std::none_of(out.begin(), out.end(), [&](const Pair& p) { return (p.a == a && p.b == b) || (p.a == b && p.b == a); }))
-          out.push_back({a, b});
+        const int a = set.markers[i], b = set.markers[j];
+        if (std::none_of(out.begin(), out.end(), [&](const Group& g) { return g.has(a) && g.has(b); }))
+          out.push_back({{a, b}});
       }
   out.erase(out.begin(), out.begin() + static_cast<long>(chains));
   return out;
 }
 
-int exchange_stretches(const std::vector<Pair>& pairs, const BodyModel& body, const PointFrames& take,
+// Both rotations of every three of a segment's own markers: three labels
+// moved round (a foot's toe, tip and midfoot markers) fit worse after any
+// exchange of two, so the pair check leaves them.
+std::vector<Group> set_rotations(const BodyModel& body) {
+  std::vector<Group> out;
+  for (const auto& set : body.fit_sets())
+    for (int i = 0; i < set.own; ++i)
+      for (int j = i + 1; j < set.own; ++j)
+        for (int k = j + 1; k < set.own; ++k) {
+          const int a = set.markers[static_cast<size_t>(i)], b = set.markers[static_cast<size_t>(j)],
+                    c = set.markers[static_cast<size_t>(k)];
+          out.push_back({{a, b, c}});
+          out.push_back({{a, c, b}});
+        }
+  return out;
+}
+
+int exchange_stretches(const std::vector<Group>& pairs, const BodyModel& body, const PointFrames& take,
                        const std::int32_t* fragments, std::int32_t* labels, double tolerance, double slack) {
   if (pairs.empty()) return 0;
   const auto& neighbours = body.neighbours();
@@ -96,12 +118,19 @@ int exchange_stretches(const std::vector<Pair>& pairs, const BodyModel& body, co
   struct Errors {
     double all = 0.0, floor = 0.0, steady = 0.0, steady_floor = 0.0;
   };
-  // only: every neighbour but `skip` (-1: none), or only `skip`'s entries.
-  auto add_errors = [&](Index f, int m, Index s, int skip, Errors& e, bool only = false) {
+  // only: every neighbour outside `skip` (null: none), or only those in it.
+  // moved: the slots the labels of a rotated group sit at after the
+  // rotation (group order), for the group's own distances; null: as labeled.
+  auto add_errors = [&](Index f, int m, Index s, const Group* skip, Errors& e, bool only = false,
+                        const Index* moved = nullptr) {
     const Eigen::Vector3d x = take.at(f, s);
     for (const auto& n : neighbours[static_cast<size_t>(m)]) {
-      const Index t = slot_of[static_cast<size_t>(n.marker)];
-      if ((n.marker == skip) != only || t < 0) continue;
+      Index t = slot_of[static_cast<size_t>(n.marker)];
+      if (moved)
+        for (size_t i = 0; i < skip->m.size(); ++i)
+          if (skip->m[i] == n.marker) t = moved[i];
+      if (!moved && (skip && skip->has(n.marker)) != only) continue;
+      if (t < 0) continue;
       const double off = (x - take.at(f, t)).norm() - n.length;
       const double q = off / tol(n), r = tolerance / tol(n);
       e.all += q * q;
@@ -114,18 +143,22 @@ int exchange_stretches(const std::vector<Pair>& pairs, const BodyModel& body, co
   };
   // Per frame, each marker's errors at its own point to every labeled
   // neighbour, computed once (a marker is in several pairs): the pair's
-  // "as labeled" errors are these less the term of the pair's other marker.
+  // "as labeled" errors are these less the terms of the pair's other markers.
   std::vector<Errors> own(static_cast<size_t>(n_markers));
   std::vector<Index> own_frame(static_cast<size_t>(n_markers), -1);
-  auto errors_as_labeled = [&](Index f, int m, Index s, int other, Errors& e) {
+  auto own_errors = [&](Index f, int m, Index s) -> const Errors& {
     Errors& o = own[static_cast<size_t>(m)];
     if (own_frame[static_cast<size_t>(m)] != f) {
       o = Errors{};
-      add_errors(f, m, s, -1, o);
+      add_errors(f, m, s, nullptr, o);
       own_frame[static_cast<size_t>(m)] = f;
     }
+    return o;
+  };
+  auto errors_as_labeled = [&](Index f, int m, Index s, const Group& group, Errors& e) {
+    const Errors& o = own_errors(f, m, s);
     Errors term;
-    add_errors(f, m, s, other, term, true);
+    add_errors(f, m, s, &group, term, true);
     e.all += o.all - term.all;
     e.floor += o.floor - term.floor;
     e.steady += o.steady - term.steady;
@@ -136,22 +169,34 @@ int exchange_stretches(const std::vector<Pair>& pairs, const BodyModel& body, co
   std::vector<Index> begin(pairs.size(), -1);
   std::vector<int> votes(pairs.size(), 0), seen(pairs.size(), 0);
   std::vector<double> sum_now(pairs.size(), 0.0), sum_swapped(pairs.size(), 0.0), sum_floor(pairs.size(), 0.0);
-  // The fragments the pair's labels were on in the frame before (-1: none).
-  std::vector<std::int32_t> frag_a(pairs.size(), -1), frag_b(pairs.size(), -1);
+  // The fragments the group's labels were on in the frame before (-1: none).
+  // Fixed arrays: this runs for every group in every frame.
+  constexpr size_t kMaxGroup = 3;
+  std::vector<std::array<std::int32_t, kMaxGroup>> frag_of(pairs.size());
+  for (auto& f : frag_of) f.fill(-1);
+  std::array<Index, kMaxGroup> slots{}, moved_slots{};
+  std::array<std::int32_t, kMaxGroup> frags{};
   auto fragment = [&](Index f, Index s) { return fragments ? fragments[f * take.points + s] : std::int32_t{-1}; };
   int exchanged = 0;
   auto close = [&](size_t k, Index end) {
-    const Pair& p = pairs[k];
+    const Group& p = pairs[k];
     const Index b0 = begin[k];
     const bool by_votes = seen[k] >= kMinStretch && votes[k] >= kMajority * seen[k];
     const bool by_sums = seen[k] >= kMinSumStretch && sum_swapped[k] < kSumRatio * sum_now[k] &&
                          sum_now[k] > kSumBroken * sum_floor[k];
-    if (b0 >= 0 && (by_votes || by_sums)) {
+    // Most of the take in one stretch (no gap broke it): the take-level
+    // checks judge that, with what the template's distances can tell apart
+    // (a template of another build fits a near-equilateral head rotated).
+    const bool part = 2 * (end - b0) <= take.frames;
+    if (b0 >= 0 && part && (by_votes || by_sums)) {
       for (Index f = b0; f < end; ++f)
         for (Index s = 0; s < take.points; ++s) {
           std::int32_t& l = labels[f * take.points + s];
-          if (l == p.a) l = p.b;
-          else if (l == p.b) l = p.a;
+          for (size_t i = 0; i < p.m.size(); ++i)
+            if (l == p.m[i]) {
+              l = p.next(i);
+              break;
+            }
         }
       ++exchanged;
     }
@@ -164,29 +209,64 @@ int exchange_stretches(const std::vector<Pair>& pairs, const BodyModel& body, co
   for (Index f = 0; f < take.frames; ++f) {
     fill_slots(f);
     for (size_t k = 0; k < pairs.size(); ++k) {
-      const Pair& p = pairs[k];
-      const Index sa = slot_of[static_cast<size_t>(p.a)], sb = slot_of[static_cast<size_t>(p.b)];
-      if (sa < 0 || sb < 0) {
+      const Group& p = pairs[k];
+      const size_t n = p.m.size();
+      bool all_seen = true;
+      for (size_t i = 0; i < n; ++i) {
+        slots[i] = slot_of[static_cast<size_t>(p.m[i])];
+        all_seen = all_seen && slots[i] >= 0;
+      }
+      if (!all_seen) {
         close(k, f);
-        frag_a[k] = frag_b[k] = -1;
+        frag_of[k].fill(-1);
         continue;
       }
       // A label moved to another fragment starts a new stretch: the tracker
       // may have exchanged the two there while both were seen.
-      const std::int32_t fa = fragment(f, sa), fb = fragment(f, sb);
-      if (fragments && (fa < 0 || fb < 0 || fa != frag_a[k] || fb != frag_b[k])) close(k, f);
-      frag_a[k] = fa;
-      frag_b[k] = fb;
+      if (fragments) {
+        bool same = true;
+        frags.fill(-1);
+        for (size_t i = 0; i < n; ++i) {
+          frags[i] = fragment(f, slots[i]);
+          same = same && frags[i] >= 0 && frags[i] == frag_of[k][i];
+        }
+        if (!same) close(k, f);
+        frag_of[k] = frags;
+      }
       if (begin[k] < 0) begin[k] = f;
       Errors now, swapped;
-      errors_as_labeled(f, p.a, sa, p.b, now);
-      errors_as_labeled(f, p.b, sb, p.a, now);
+      // Every marker of the group quiet at its point (to all its labeled
+      // neighbours): the frame counts for the labels, with the errors as
+      // cached (the group's own distances fit as well), not tried moved.
+      bool quiet = true;
+      for (size_t i = 0; i < n; ++i) {
+        const Errors& o = own_errors(f, p.m[i], slots[i]);
+        quiet = quiet && o.all < kQuiet * o.floor;
+        now.all += o.all;
+        now.floor += o.floor;
+        now.steady += o.steady;
+        now.steady_floor += o.steady_floor;
+      }
+      // An exchange keeps the pair's own distance: both sides leave it out.
+      // A rotation does not: both sides count the group's distances, as
+      // labeled (the cached errors) and as rotated.
+      const bool rotation = n > 2;
+      if (!quiet && !rotation) {
+        now = Errors{};
+        for (size_t i = 0; i < n; ++i) errors_as_labeled(f, p.m[i], slots[i], p, now);
+      }
       if (now.floor < 1e-9) continue;  // no neighbour labeled (a difference, so not exactly 0)
-      if (now.all < kQuiet * now.floor) {
+      if (quiet || now.all < kQuiet * now.floor) {
         swapped = now;  // fits well as labeled: evidence for the labels (and the most frames: not worth the exchange's cost)
       } else {
-        add_errors(f, p.a, sb, p.b, swapped);
-        add_errors(f, p.b, sa, p.a, swapped);
+        if (rotation) {
+          // The point at slots[i] takes label next(i): label m[j] ends at slots[j - 1].
+          for (size_t j = 0; j < n; ++j) moved_slots[j] = slots[(j + n - 1) % n];
+          for (size_t i = 0; i < n; ++i)
+            add_errors(f, p.next(i), slots[i], &p, swapped, false, moved_slots.data());
+        } else {
+          for (size_t i = 0; i < n; ++i) add_errors(f, p.next(i), slots[i], &p, swapped);
+        }
       }
       ++seen[k];
       sum_now[k] += now.steady;
@@ -208,7 +288,12 @@ int exchange_chain_stretches(const BodyModel& body, const PointFrames& take, con
 
 int exchange_set_stretches(const BodyModel& body, const PointFrames& take, const std::int32_t* fragments,
                            std::int32_t* labels, double tolerance, double slack) {
-  return exchange_stretches(set_pairs(body), body, take, fragments, labels, tolerance, slack);
+  // Rotations first: an exchange of two of three labels moved round fits
+  // better than they are and leaves two exchanged, which a rotation pass
+  // after it could not undo; a rotation fired on two exchanged labels
+  // leaves one exchange, which the exchange pass after it undoes.
+  const int rotated = exchange_stretches(set_rotations(body), body, take, fragments, labels, tolerance, slack);
+  return rotated + exchange_stretches(set_pairs(body), body, take, fragments, labels, tolerance, slack);
 }
 
 }  // namespace mocaplabel::robust
