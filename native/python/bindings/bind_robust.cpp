@@ -51,6 +51,10 @@ void define_robust(py::module_& m) {
                      "Over each stretch of frames where both are labeled, undo an exchange of the labels of two "
                      "markers of one segment when the distances to the markers around them fit clearly better "
                      "exchanged (default True).")
+      .def_readwrite("shift_check", &RobustParams::shift_check,
+                     "Undo labels shifted along a segment over a stretch (a label on a mate's point, its own point "
+                     "unlabeled) when the segment's distances fit ten times better shifted back (default True; "
+                     "needs fragments).")
       .def_readwrite("shape_merge", &RobustParams::shape_merge,
                      "Where the two sweeps label a segment differently in a frame, take the sweep whose labels fit "
                      "the segment's measured shape far better (default True).")

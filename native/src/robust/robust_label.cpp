@@ -14,6 +14,7 @@
 #include "mocaplabel/robust/fragment_vote.hpp"
 #include "mocaplabel/robust/frame_points.hpp"
 #include "mocaplabel/robust/initialisation.hpp"
+#include "mocaplabel/robust/label_shifts.hpp"
 #include "mocaplabel/robust/rigid_fragments.hpp"
 #include "mocaplabel/robust/shape_merge.hpp"
 #include "mocaplabel/robust/subject_geometry.hpp"
@@ -165,6 +166,8 @@ void label_piece(const BodyModel& templ, const PointFrames& take, const std::int
     exchange_chain_stretches(scaled, take, fragments, labels, params.length_tolerance * body.height(), params.length_slack);
   if (params.pair_check)
     exchange_set_stretches(scaled, take, fragments, labels, params.length_tolerance * body.height(), params.length_slack);
+  if (params.shift_check)
+    undo_label_shifts(scaled, take, fragments, labels, conf, params.length_tolerance * body.height(), params.length_slack);
   // Once more on the final labels: a marker whose label sat on another
   // marker's point over the take (the bicep's point labeled elbow, the
   // elbow's own point free) takes the free fragment that keeps its distances.

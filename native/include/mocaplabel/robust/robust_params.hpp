@@ -54,6 +54,9 @@ struct RobustParams {
   // (a pelvis's sacrum and ASIS, a shank's rear and upper markers), which
   // the take-level checks only undo when the whole take is exchanged.
   bool pair_check = true;
+  // Undo labels shifted along a segment onto its points and a free one
+  // (label_shifts.hpp; needs fragments).
+  bool shift_check = true;
   // Where the two sweeps label a segment differently in a frame, take the
   // sweep whose labels fit the segment's measured shape far better.
   bool shape_merge = true;
