@@ -8,7 +8,7 @@ namespace mocaplabel::robust {
 namespace {
 
 // A label holding at least this share of the winner's support in a fragment
-// is a swap, not noise.
+// is a swap, not noise (when the fragments may still hold swaps).
 constexpr double kSwapShare = 0.25;
 
 struct Tally {
@@ -27,7 +27,7 @@ struct Tally {
 }  // namespace
 
 void vote_fragments(Index frames, Index points, int markers, const std::int32_t* fragments, std::int32_t* labels,
-                    float* confidence) {
+                    float* confidence, bool may_hold_swaps) {
   const Index cells = frames * points;
   // Ids are mostly small (0..n-1 from make_raw, column numbers in files): a
   // flat table from id to tally when they fit in one int per cell, a hash map otherwise.
@@ -78,7 +78,7 @@ void vote_fragments(Index frames, Index points, int markers, const std::int32_t*
         con[s] = std::max(con[s], vote);
         continue;
       }
-      if (lab[s] >= 0 && t.of(lab[s]) >= kSwapShare * t.winner_support) continue;
+      if (may_hold_swaps && lab[s] >= 0 && t.of(lab[s]) >= kSwapShare * t.winner_support) continue;
       const Index holder = slot_of[static_cast<size_t>(t.winner)];
       if (holder >= 0) {
         // Another point has the label: it keeps it if its own fragment agrees.

@@ -239,7 +239,8 @@ Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const
   // label on its whole length.
   if (params.fragment_vote && fragments) {
     drop_coexisting_claims(take, fragments, out.labels.data(), out.confidence.data());
-    vote_fragments(take.frames, take.points, n_markers, fragments, out.labels.data(), out.confidence.data());
+    vote_fragments(take.frames, take.points, n_markers, fragments, out.labels.data(), out.confidence.data(),
+                   !params.cut_swaps);
   }
 
   for (size_t c = 0; c < cells; ++c)
