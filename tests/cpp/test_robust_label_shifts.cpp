@@ -72,6 +72,25 @@ TEST(RobustLabelShifts, ALabelOnAMatesPointGoesBackToItsOwnFreePoint) {
   EXPECT_EQ(t.labels, t.right);
 }
 
+// A shift along three markers: from frame 30 on, c's label sits on b's
+// point, b's on a's point, a is unlabeled and c's own point free (a
+// gap-started shift along the segment): undone as one chain of two with
+// the freed point to a.
+TEST(RobustLabelShifts, AShiftAlongThreeMarkersIsUndoneAsOneChain) {
+  const SkeletonModel model = block_model();
+  const BodyModel body(model);
+  Take t = block_take(model, 13);
+  std::vector<float> confidence(t.labels.size(), 0.8f);
+  for (int f = 30; f < kFrames; ++f) {
+    t.labels[static_cast<size_t>(f * kSlots + 0)] = 1;
+    t.labels[static_cast<size_t>(f * kSlots + 1)] = 2;
+    t.labels[static_cast<size_t>(f * kSlots + 2)] = -1;
+  }
+  const PointFrames take{t.xyz.data(), kFrames, kSlots};
+  EXPECT_GE(undo_label_shifts(body, take, t.fragments.data(), t.labels.data(), confidence.data(), 0.02, 0.08), 1);
+  EXPECT_EQ(t.labels, t.right);
+}
+
 // Right labels stay as they are, the stray point beside them unlabeled;
 // without fragments nothing is judged.
 TEST(RobustLabelShifts, RightLabelsAndAStrayPointAreLeftAlone) {
