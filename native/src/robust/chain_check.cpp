@@ -58,19 +58,15 @@ std::vector<Group> chain_pairs(const BodyModel& body) {
   return out;
 }
 
-// Every two markers of one fit set (own or borrowed), once each, but the
-// chain pairs (the chain check's).
+// Every two of a segment's own markers. (With the borrowed marker too, an
+// exchange across the joint with the parent's marker: the bench's rows the
+// same over 13 draws, at a third more of the check's time.)
 std::vector<Group> set_pairs(const BodyModel& body) {
-  std::vector<Group> out = chain_pairs(body);
-  const size_t chains = out.size();
+  std::vector<Group> out;
   for (const auto& set : body.fit_sets())
-    for (size_t i = 0; i < set.markers.size(); ++i)
-      for (size_t j = i + 1; j < set.markers.size(); ++j) {
-        const int a = set.markers[i], b = set.markers[j];
-        if (std::none_of(out.begin(), out.end(), [&](const Group& g) { return g.has(a) && g.has(b); }))
-          out.push_back({{a, b}});
-      }
-  out.erase(out.begin(), out.begin() + static_cast<long>(chains));
+    for (int i = 0; i < set.own; ++i)
+      for (int j = i + 1; j < set.own; ++j)
+        out.push_back({{set.markers[static_cast<size_t>(i)], set.markers[static_cast<size_t>(j)]}});
   return out;
 }
 

@@ -4,7 +4,7 @@
 // took the other's point when they came back) stay exchanged. The distances
 // to the markers around them tell: the point labeled elbow sits at the upper
 // arm's length from the shoulder, a wrist mostly does not. The same check
-// runs for every two markers of one fit set: the take-level checks undo an
+// runs for every two of a segment's own markers: the take-level checks undo an
 // exchange of the whole take, not one that a gap started and the next ended.
 #pragma once
 
@@ -28,7 +28,8 @@ namespace mocaplabel::robust {
 int exchange_chain_stretches(const BodyModel& body, const PointFrames& take, const std::int32_t* fragments,
                              std::int32_t* labels, double tolerance, double slack);
 
-// The same stretch check for every two markers of one fit set.
+// The same stretch check for every two (and every three, rotated) of a
+// segment's own markers.
 int exchange_set_stretches(const BodyModel& body, const PointFrames& take, const std::int32_t* fragments,
                            std::int32_t* labels, double tolerance, double slack);
 
