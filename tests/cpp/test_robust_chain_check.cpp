@@ -230,5 +230,52 @@ TEST(RobustChainCheck, AStretchOverMostOfTheTakeIsLeftToTheTakeLevelChecks) {
   for (int f = 35; f < kFrames; ++f) EXPECT_EQ(t.labels[static_cast<size_t>(f * 4 + 1)], 1);
 }
 
+// A foot of two markers below a shank: b1 and b2 are 1.6 cm apart in their
+// distance to the shank's marker s3 (the foot's link marker, across the
+// ankle), less than that distance may vary by the tolerance, so no frame
+// votes, and the foot has no third marker for the sums. The subject's
+// measured geometry shows the distance steady (2 mm spread): with it the
+// sums undo the exchange; without it the labels stay.
+TEST(RobustChainCheck, ASteadyJointDistanceCountsInTheSumsWhenMeasured) {
+  MarkerSet set("leg", {"shank", "foot"}, {-1, 0}, {"s1", "s2", "s3", "b1", "b2"}, {0, 0, 0, 1, 1});
+  Positions rest(5, 3);
+  rest << 0.0, 0.0, 0.5, 0.1, 0.0, 0.45, 0.0, 0.05, 0.12,  // shank
+      0.1, 0.0, 0.0, -0.05, 0.12, 0.0;                      // foot
+  const SkeletonModel model(set, rest);
+  const BodyModel body(model);
+  const int foot = body.fit_set_of_marker()[3];
+  ASSERT_GE(foot, 0);
+  const FitSet& fs = body.fit_sets()[static_cast<size_t>(foot)];
+  ASSERT_EQ(fs.markers.size(), 3u);
+  ASSERT_EQ(fs.markers[2], 2);  // s3 is the link marker
+  BodyModel measured = body;
+  Eigen::MatrixXd spread = Eigen::MatrixXd::Zero(3, 3);
+  for (int i = 0; i < 2; ++i) spread(i, 2) = spread(2, i) = 0.002;
+  measured.set_geometry(static_cast<size_t>(foot), fs.shape, fs.lengths, spread);
+
+  std::mt19937 rng(14);
+  std::uniform_real_distribution<double> angle(-3.14159, 3.14159), place(-1.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 0.001);
+  std::vector<float> xyz;
+  std::vector<std::int32_t> right, labels;
+  for (int f = 0; f < kFrames; ++f) {
+    const Eigen::Matrix3d turn = Eigen::AngleAxisd(angle(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Vector3d shift(place(rng), place(rng), 0.0);
+    for (int m = 0; m < 5; ++m) {
+      const Eigen::Vector3d x = turn * rest.row(m).transpose() + shift;
+      const bool hidden = f == 34 && m >= 3;
+      for (int c = 0; c < 3; ++c) xyz.push_back(hidden ? std::nanf("") : static_cast<float>(x(c) + noise(rng)));
+      right.push_back(hidden ? -1 : m);
+      labels.push_back(hidden ? -1 : f >= 35 && m >= 3 ? 7 - m : m);
+    }
+  }
+  const PointFrames take{xyz.data(), kFrames, 5};
+  std::vector<std::int32_t> without = labels;
+  EXPECT_EQ(exchange_set_stretches(body, take, nullptr, without.data(), 0.02, 0.08), 0);
+  EXPECT_EQ(without, labels);
+  EXPECT_EQ(exchange_set_stretches(body, take, nullptr, labels.data(), 0.02, 0.08, &measured), 1);
+  EXPECT_EQ(labels, right);
+}
+
 }  // namespace
 }  // namespace mocaplabel::robust

@@ -33,6 +33,12 @@ constexpr double kSumBroken = 0.25;
 // A frame whose labels miss their distances by a quarter of the tolerance
 // or less (in the mean square) counts for the labels as they are.
 constexpr double kQuiet = 0.0625;
+// The sums also count a distance across a joint that the take showed
+// steady: measured spread (subject_geometry) under half the tolerance (a
+// foot cluster's marker to the shank's; a knee's to the hip's is not).
+// At the whole tolerance the bench's rows were no better and the run's
+// worse: a joint distance that steady is rare, and one less steady misleads.
+constexpr double kSteadySpread = 0.5;
 
 // Markers whose labels a stretch may have moved round: the point labeled
 // m[i] is really m[i + 1] (cyclically). Two markers: an exchange.
@@ -88,7 +94,9 @@ std::vector<Group> set_rotations(const BodyModel& body) {
 }
 
 int exchange_stretches(const std::vector<Group>& pairs, const BodyModel& body, const PointFrames& take,
-                       const std::int32_t* fragments, std::int32_t* labels, double tolerance, double slack) {
+                       const std::int32_t* fragments, std::int32_t* labels, double tolerance, double slack,
+                       const BodyModel* measured = nullptr) {
+  const double steady_spread = kSteadySpread * tolerance;
   if (pairs.empty()) return 0;
   const auto& neighbours = body.neighbours();
   auto tol = [&](const Neighbour& n) {
@@ -106,11 +114,13 @@ int exchange_stretches(const std::vector<Group>& pairs, const BodyModel& body, c
   };
   // Squared, tolerance-scaled distance errors of marker m placed at slot s,
   // to its labeled neighbours other than `skip`, with the floor (what errors
-  // of one tolerance would add); `steady`: the same to the neighbours on
-  // the marker's own segment only, for the sums (distances across a joint
-  // follow the pose, and summed over a stretch they would outweigh the
-  // rigid ones; lengths measured on the first sweep, with spreads to admit
-  // the steady joint distances, were tried: more exchanged wrongly).
+  // of one tolerance would add); `steady`: the same for the sums, to the
+  // neighbours on the marker's own segment (the template's lengths at the
+  // subject's size) and across a joint only where the take showed the
+  // distance steady (kSteadySpread, its measured length): distances across
+  // a joint follow the pose, and summed over a stretch they would outweigh
+  // the rigid ones (the measured lengths for every distance were tried:
+  // more exchanged wrongly).
   struct Errors {
     double all = 0.0, floor = 0.0, steady = 0.0, steady_floor = 0.0;
   };
@@ -120,7 +130,10 @@ int exchange_stretches(const std::vector<Group>& pairs, const BodyModel& body, c
   auto add_errors = [&](Index f, int m, Index s, const Group* skip, Errors& e, bool only = false,
                         const Index* moved = nullptr) {
     const Eigen::Vector3d x = take.at(f, s);
+    const auto& mlist = measured ? measured->neighbours()[static_cast<size_t>(m)] : neighbours[static_cast<size_t>(m)];
+    size_t idx = 0;
     for (const auto& n : neighbours[static_cast<size_t>(m)]) {
+      const Neighbour& mn = mlist[idx++];
       Index t = slot_of[static_cast<size_t>(n.marker)];
       if (moved)
         for (size_t i = 0; i < skip->m.size(); ++i)
@@ -131,7 +144,14 @@ int exchange_stretches(const std::vector<Group>& pairs, const BodyModel& body, c
       const double q = off / tol(n), r = tolerance / tol(n);
       e.all += q * q;
       e.floor += r * r;
-      if (n.across_joint) continue;
+      if (n.across_joint) {
+        // Across a joint, where the take showed the distance steady.
+        if (!(measured && mn.spread > 0.0 && mn.spread < steady_spread)) continue;
+        const double qj = (off + n.length - mn.length) / (tolerance + mn.spread);
+        e.steady += qj * qj;
+        e.steady_floor += 1.0;
+        continue;
+      }
       const double qs = off / (tolerance + slack * n.length);
       e.steady += qs * qs;
       e.steady_floor += 1.0;
@@ -283,13 +303,13 @@ int exchange_chain_stretches(const BodyModel& body, const PointFrames& take, con
 }
 
 int exchange_set_stretches(const BodyModel& body, const PointFrames& take, const std::int32_t* fragments,
-                           std::int32_t* labels, double tolerance, double slack) {
+                           std::int32_t* labels, double tolerance, double slack, const BodyModel* measured) {
   // Rotations first: an exchange of two of three labels moved round fits
   // better than they are and leaves two exchanged, which a rotation pass
   // after it could not undo; a rotation fired on two exchanged labels
   // leaves one exchange, which the exchange pass after it undoes.
   const int rotated = exchange_stretches(set_rotations(body), body, take, fragments, labels, tolerance, slack);
-  return rotated + exchange_stretches(set_pairs(body), body, take, fragments, labels, tolerance, slack);
+  return rotated + exchange_stretches(set_pairs(body), body, take, fragments, labels, tolerance, slack, measured);
 }
 
 }  // namespace mocaplabel::robust

@@ -165,7 +165,8 @@ void label_piece(const BodyModel& templ, const PointFrames& take, const std::int
   if (params.chain_check)
     exchange_chain_stretches(scaled, take, fragments, labels, params.length_tolerance * body.height(), params.length_slack);
   if (params.pair_check)
-    exchange_set_stretches(scaled, take, fragments, labels, params.length_tolerance * body.height(), params.length_slack);
+    exchange_set_stretches(scaled, take, fragments, labels, params.length_tolerance * body.height(), params.length_slack,
+                           &body);
   if (params.shift_check)
     undo_label_shifts(scaled, take, fragments, labels, conf, params.length_tolerance * body.height(), params.length_slack);
   // Once more on the final labels: a marker whose label sat on another

@@ -29,8 +29,9 @@ int exchange_chain_stretches(const BodyModel& body, const PointFrames& take, con
                              std::int32_t* labels, double tolerance, double slack);
 
 // The same stretch check for every two (and every three, rotated) of a
-// segment's own markers.
+// segment's own markers. measured: the body with the subject's measured
+// geometry (may be null): its steady joint distances join the sums.
 int exchange_set_stretches(const BodyModel& body, const PointFrames& take, const std::int32_t* fragments,
-                           std::int32_t* labels, double tolerance, double slack);
+                           std::int32_t* labels, double tolerance, double slack, const BodyModel* measured = nullptr);
 
 }  // namespace mocaplabel::robust
