@@ -48,9 +48,9 @@ void define_robust(py::module_& m) {
                      "one-marker segments joined by a joint (elbow and wrist) when the distances to the markers "
                      "around them fit clearly better exchanged (default True).")
       .def_readwrite("pair_check", &RobustParams::pair_check,
-                     "Over each stretch of frames where both are labeled, undo an exchange of the labels of two "
-                     "markers of one segment when the distances to the markers around them fit clearly better "
-                     "exchanged (default True).")
+                     "Over each stretch of frames where they are labeled, undo an exchange of the labels of two "
+                     "markers of one segment, or three moved round, when the distances to the markers around them "
+                     "fit clearly better undone (default True).")
       .def_readwrite("shift_check", &RobustParams::shift_check,
                      "Undo labels shifted along a segment over a stretch (a label on a mate's point, its own point "
                      "unlabeled) when the segment's distances fit ten times better shifted back (default True; "

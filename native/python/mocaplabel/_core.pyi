@@ -108,7 +108,7 @@ class RobustParams:
     rigid_fragments: bool    # unlabeled markers take the free fragment that keeps their distances (True)
     mirror_check: bool       # undo exchanges that mirror a segment, by the template's signs (True)
     chain_check: bool        # undo stretches of one-marker segments (elbow, wrist) exchanged (True)
-    pair_check: bool         # the same for every two markers of one segment (True)
+    pair_check: bool         # the same for two (or three rotated) markers of one segment (True)
     shift_check: bool        # undo labels shifted along a segment onto a free point (True)
     shape_merge: bool        # where the sweeps differ on a segment, the one fitting its shape far better (True)
     fragment_vote: bool      # drop coexisting claims, then one label per fragment unless it swapped (True)

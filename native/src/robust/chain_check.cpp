@@ -123,6 +123,13 @@ int exchange_stretches(const std::vector<Group>& pairs, const BodyModel& body, c
   // more exchanged wrongly).
   struct Errors {
     double all = 0.0, floor = 0.0, steady = 0.0, steady_floor = 0.0;
+    Errors& operator+=(const Errors& o) {
+      all += o.all, floor += o.floor, steady += o.steady, steady_floor += o.steady_floor;
+      return *this;
+    }
+    Errors operator-(const Errors& o) const {
+      return {all - o.all, floor - o.floor, steady - o.steady, steady_floor - o.steady_floor};
+    }
   };
   // only: every neighbour outside `skip` (null: none), or only those in it.
   // moved: the slots the labels of a rotated group sit at after the
@@ -175,10 +182,7 @@ int exchange_stretches(const std::vector<Group>& pairs, const BodyModel& body, c
     const Errors& o = own_errors(f, m, s);
     Errors term;
     add_errors(f, m, s, &group, term, true);
-    e.all += o.all - term.all;
-    e.floor += o.floor - term.floor;
-    e.steady += o.steady - term.steady;
-    e.steady_floor += o.steady_floor - term.steady_floor;
+    e += o - term;
   };
   // Per pair: the first frame of the open stretch (-1: none), its votes and
   // its frames with evidence (a neighbour other than the pair's labeled).
@@ -258,10 +262,7 @@ int exchange_stretches(const std::vector<Group>& pairs, const BodyModel& body, c
       for (size_t i = 0; i < n; ++i) {
         const Errors& o = own_errors(f, p.m[i], slots[i]);
         quiet = quiet && o.all < kQuiet * o.floor;
-        now.all += o.all;
-        now.floor += o.floor;
-        now.steady += o.steady;
-        now.steady_floor += o.steady_floor;
+        now += o;
       }
       // An exchange keeps the pair's own distance: both sides leave it out.
       // A rotation does not: both sides count the group's distances, as

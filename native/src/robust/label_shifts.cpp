@@ -1,7 +1,6 @@
 #include "mocaplabel/robust/label_shifts.hpp"
 
 #include <algorithm>
-#include <array>
 #include <map>
 #include <tuple>
 #include <vector>
@@ -35,7 +34,7 @@ struct Evidence {
   // labeled and after: a triangle fits its mirror image as well, the
   // limbs beside it do not.
   double joint_now = 0.0, joint_after = 0.0, joints_after = 0.0;
-  std::vector<Index> frames;
+  Index frames = 0;  // frames judged (the shift is applied wherever its fragments are)
 };
 
 // Squared, tolerance-scaled errors over the set's own pairs with both
@@ -53,6 +52,49 @@ double set_errors(const FitSet& set, const PointFrames& take, Index f, const std
       *pairs += 1.0;
     }
   return e;
+}
+
+// Applies an accepted shift to its fragments in every frame: f1 is y2's (or
+// unlabeled), f2 not y2's (x's, or unlabeled), q is y1's, each where that
+// label is not held by another point of the frame; labels move with their
+// confidence. slot_of: scratch (markers). Returns whether any label changed.
+bool apply_shift(const Shift& s, const PointFrames& take, const std::int32_t* fragments, int n_markers,
+                 std::vector<Index>& slot_of, std::int32_t* labels, float* confidence) {
+  bool changed = false;
+  auto frag = [&](Index f, Index t) { return fragments[f * take.points + t]; };
+  for (Index f = 0; f < take.frames; ++f) {
+    Index q = -1, p1 = -1, p2 = -1;
+    std::fill(slot_of.begin(), slot_of.end(), Index{-1});
+    for (Index t = 0; t < take.points; ++t) {
+      const std::int32_t l = labels[f * take.points + t], g = frag(f, t);
+      if (l >= 0 && l < n_markers) slot_of[static_cast<size_t>(l)] = t;
+      if (g == s.q && (l < 0 || l >= n_markers) && take.present(f, t)) q = t;
+      if (g == s.f1 && l == s.y1) p1 = t;
+      if (s.y2 >= 0 && g == s.f2 && l == s.y2) p2 = t;
+    }
+    if (p1 < 0 && p2 < 0 && q < 0) continue;
+    auto cell = [&](Index t) { return static_cast<size_t>(f * take.points + t); };
+    auto free_for = [&](std::int32_t m, Index except) {
+      const Index held = slot_of[static_cast<size_t>(m)];
+      return held < 0 || held == except;
+    };
+    const float k1 = p1 >= 0 ? confidence[cell(p1)] : 0.0f, k2 = p2 >= 0 ? confidence[cell(p2)] : 0.0f;
+    auto set = [&](Index t, std::int32_t m, float k) {
+      labels[cell(t)] = m;
+      confidence[cell(t)] = m < 0 ? 0.0f : k;
+      changed = true;
+    };
+    // The labels leave first, then take their new points.
+    if (p2 >= 0) set(p2, -1, 0.0f);
+    if (p1 >= 0) set(p1, -1, 0.0f);
+    if (p1 >= 0) slot_of[static_cast<size_t>(s.y1)] = -1;
+    if (p2 >= 0) slot_of[static_cast<size_t>(s.y2)] = -1;
+    if (p1 >= 0 && s.y2 >= 0 && free_for(s.y2, p1)) set(p1, s.y2, p2 >= 0 ? k2 : k1);
+    const Index freed = s.y2 >= 0 ? p2 : p1;
+    if (freed >= 0 && s.x >= 0 && free_for(s.x, freed)) set(freed, s.x, std::min(k1, p2 >= 0 ? k2 : k1));
+    if (q >= 0 && free_for(s.y1, q)) set(q, s.y1, p1 >= 0 ? k1 : 0.5f);
+  }
+  return changed;
 }
 
 int one_round(const BodyModel& body, const PointFrames& take, const std::int32_t* fragments, std::int32_t* labels,
@@ -136,7 +178,7 @@ int one_round(const BodyModel& body, const PointFrames& take, const std::int32_t
           ev.now_pairs += now_pairs;
           ev.after += after;
           ev.after_pairs += after_pairs;
-          ev.frames.push_back(f);
+          ++ev.frames;
         };
         for (int i1 = 0; i1 < set.own; ++i1) {
           if (place[static_cast<size_t>(i1)] < 0) continue;
@@ -156,7 +198,7 @@ int one_round(const BodyModel& body, const PointFrames& take, const std::int32_t
   };
   std::vector<Candidate> candidates;
   for (const auto& [shift, ev] : evidence) {
-    if (static_cast<Index>(ev.frames.size()) < kMinFrames || ev.now_pairs == 0.0 || ev.after_pairs == 0.0) continue;
+    if (ev.frames < kMinFrames || ev.now_pairs == 0.0 || ev.after_pairs == 0.0) continue;
     const double now = ev.now / ev.now_pairs, after = ev.after / ev.after_pairs;
     if (now < kBroken || after >= kRatio * now) continue;
     // Across the joints no worse, or within half the (loose) tolerance.
@@ -166,12 +208,9 @@ int one_round(const BodyModel& body, const PointFrames& take, const std::int32_t
   // The best fitting first (not the largest gain: where the whole segment
   // is shifted, a wrong shift can gain as much from labels that fit badly).
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.fit < b.fit; });
-  // A fragment is
-  // one marker, so an accepted shift relabels its fragments wherever they
-  // are (not only in the frames it was judged on, which skip those where
-  // the segment happened to fit): f1 is y2's (or unlabeled), f2 not y2's
-  // (x's, or unlabeled), q is y1's, each where that label is not held by
-  // another point of the frame.
+  // A fragment is one marker, so an accepted shift relabels its fragments
+  // wherever they are (apply_shift), not only in the frames it was judged
+  // on, which skip those where the segment happened to fit.
   int applied = 0;
   // A shift sharing a fragment with one applied before waits for the next
   // round: it was judged on the labels that shift changed.
@@ -190,42 +229,7 @@ int one_round(const BodyModel& body, const PointFrames& take, const std::int32_t
         }))
       continue;
     for (const std::int32_t g : {s.q, s.f1, s.f2}) used_fragments.push_back(g);
-    int frames_done = 0;
-    for (Index f = 0; f < take.frames; ++f) {
-      Index q = -1, p1 = -1, p2 = -1;
-      std::fill(slot_of.begin(), slot_of.end(), Index{-1});
-      for (Index t = 0; t < take.points; ++t) {
-        const std::int32_t l = labels[f * take.points + t], g = frag(f, t);
-        if (l >= 0 && l < n_markers) slot_of[static_cast<size_t>(l)] = t;
-        if (g == s.q && (l < 0 || l >= n_markers) && take.present(f, t)) q = t;
-        if (g == s.f1 && l == s.y1) p1 = t;
-        if (s.y2 >= 0 && g == s.f2 && l == s.y2) p2 = t;
-      }
-      if (p1 < 0 && p2 < 0 && q < 0) continue;
-      auto cell = [&](Index t) { return static_cast<size_t>(f * take.points + t); };
-      auto free_for = [&](std::int32_t m, Index except) {
-        const Index held = slot_of[static_cast<size_t>(m)];
-        return held < 0 || held == except;
-      };
-      const float k1 = p1 >= 0 ? confidence[cell(p1)] : 0.0f, k2 = p2 >= 0 ? confidence[cell(p2)] : 0.0f;
-      bool changed = false;
-      auto set = [&](Index t, std::int32_t m, float k) {
-        labels[cell(t)] = m;
-        confidence[cell(t)] = m < 0 ? 0.0f : k;
-        changed = true;
-      };
-      // The labels leave first, then take their new points.
-      if (p2 >= 0) set(p2, -1, 0.0f);
-      if (p1 >= 0) set(p1, -1, 0.0f);
-      if (p1 >= 0) slot_of[static_cast<size_t>(s.y1)] = -1;
-      if (p2 >= 0) slot_of[static_cast<size_t>(s.y2)] = -1;
-      if (p1 >= 0 && s.y2 >= 0 && free_for(s.y2, p1)) set(p1, s.y2, p2 >= 0 ? k2 : k1);
-      const Index freed = s.y2 >= 0 ? p2 : p1;
-      if (freed >= 0 && s.x >= 0 && free_for(s.x, freed)) set(freed, s.x, std::min(k1, p2 >= 0 ? k2 : k1));
-      if (q >= 0 && free_for(s.y1, q)) set(q, s.y1, p1 >= 0 ? k1 : 0.5f);
-      frames_done += changed ? 1 : 0;
-    }
-    applied += frames_done > 0 ? 1 : 0;
+    applied += apply_shift(s, take, fragments, n_markers, slot_of, labels, confidence) ? 1 : 0;
   }
   return applied;
 }

@@ -122,8 +122,8 @@ void label_piece(const BodyModel& templ, const PointFrames& take, const std::int
 
   BodyModel body = templ;
   body.scale_shapes(start.init.scale);
-  // The template at the subject's size, before any measuring: the chain
-  // check's lengths must not come from labels the chain may have exchanged.
+  // The template at the subject's size, before any measuring: the stretch
+  // checks' lengths must not come from labels they may find exchanged.
   const BodyModel scaled = body;
   SweepOutput first{labels, conf, positions};
   write_start(start, take, init_gate, first.labels, first.confidence);
@@ -162,13 +162,11 @@ void label_piece(const BodyModel& templ, const PointFrames& take, const std::int
     merge_sweeps(take.frames, take.points, n_markers, labels, conf, labels2.data(), conf2.data());
   }
   if (params.mirror_check) exchange_mirrored_frames(body, take, labels);
-  if (params.chain_check)
-    exchange_chain_stretches(scaled, take, fragments, labels, params.length_tolerance * body.height(), params.length_slack);
+  const double tolerance = params.length_tolerance * body.height();
+  if (params.chain_check) exchange_chain_stretches(scaled, take, fragments, labels, tolerance, params.length_slack);
   if (params.pair_check)
-    exchange_set_stretches(scaled, take, fragments, labels, params.length_tolerance * body.height(), params.length_slack,
-                           &body);
-  if (params.shift_check)
-    undo_label_shifts(scaled, take, fragments, labels, conf, params.length_tolerance * body.height(), params.length_slack);
+    exchange_set_stretches(scaled, take, fragments, labels, tolerance, params.length_slack, &body);
+  if (params.shift_check) undo_label_shifts(scaled, take, fragments, labels, conf, tolerance, params.length_slack);
   // Once more on the final labels: a marker whose label sat on another
   // marker's point over the take (the bicep's point labeled elbow, the
   // elbow's own point free) takes the free fragment that keeps its distances.

@@ -50,9 +50,10 @@ struct RobustParams {
   // one-marker segments' labels (elbow and wrist) that the distances to the
   // markers around them show (chain_check.hpp).
   bool chain_check = true;
-  // The same stretch check for every two markers of one segment's fit set
-  // (a pelvis's sacrum and ASIS, a shank's rear and upper markers), which
-  // the take-level checks only undo when the whole take is exchanged.
+  // The same stretch check for every two, and every three rotated, of a
+  // segment's own markers (a pelvis's sacrum and ASIS, a shank's rear and
+  // upper markers), which the take-level checks only undo when the whole
+  // take is exchanged.
   bool pair_check = true;
   // Undo labels shifted along a segment onto its points and a free one
   // (label_shifts.hpp; needs fragments).
