@@ -15,6 +15,7 @@
 #include "mocaplabel/robust/body_model.hpp"
 #include "mocaplabel/robust/chain_check.hpp"
 #include "mocaplabel/skeleton/skeleton_model.hpp"
+#include "test_robust_figure.hpp"
 
 namespace mocaplabel::robust {
 namespace {
@@ -62,6 +63,22 @@ std::vector<std::int32_t> right_labels() {
   return labels;
 }
 
+// Markers a and b hidden in frames 27..29 (xyz, right), and from frame 30
+// on each came back on the other's point (labels: right, exchanged there).
+void hide_then_exchange(int a, int b, std::vector<float>& xyz, std::vector<std::int32_t>& right,
+                        std::vector<std::int32_t>& labels) {
+  for (int f = 27; f < 30; ++f)
+    for (int m : {a, b}) {
+      for (int c = 0; c < 3; ++c) xyz[static_cast<size_t>((f * kMarkers + m) * 3 + c)] = std::nanf("");
+      right[static_cast<size_t>(f * kMarkers + m)] = -1;
+    }
+  labels = right;
+  for (int f = 30; f < kFrames; ++f) {
+    labels[static_cast<size_t>(f * kMarkers + a)] = b;
+    labels[static_cast<size_t>(f * kMarkers + b)] = a;
+  }
+}
+
 // Elbow and wrist hidden in frames 27..29, and from frame 30 on each came
 // back on the other's point.
 TEST(RobustChainCheck, ElbowAndWristExchangedAfterAGapAreUndoneOnThatStretch) {
@@ -69,17 +86,8 @@ TEST(RobustChainCheck, ElbowAndWristExchangedAfterAGapAreUndoneOnThatStretch) {
   const BodyModel body(model);
   std::mt19937 rng(5);
   std::vector<float> xyz = arm_take(model, rng);
-  std::vector<std::int32_t> right = right_labels();
-  for (int f = 27; f < 30; ++f)
-    for (int m : {kElbow, kWrist}) {
-      for (int c = 0; c < 3; ++c) xyz[static_cast<size_t>((f * kMarkers + m) * 3 + c)] = std::nanf("");
-      right[static_cast<size_t>(f * kMarkers + m)] = -1;
-    }
-  std::vector<std::int32_t> labels = right;
-  for (int f = 30; f < kFrames; ++f) {
-    labels[static_cast<size_t>(f * kMarkers + kElbow)] = kWrist;
-    labels[static_cast<size_t>(f * kMarkers + kWrist)] = kElbow;
-  }
+  std::vector<std::int32_t> right = right_labels(), labels;
+  hide_then_exchange(kElbow, kWrist, xyz, right, labels);
   const PointFrames take{xyz.data(), kFrames, kMarkers};
   const double tolerance = 0.012 * body.height();
   EXPECT_EQ(exchange_chain_stretches(body, take, nullptr, labels.data(), tolerance, 0.08), 1);
@@ -122,17 +130,8 @@ TEST(RobustChainCheck, TwoMarkersOfOneSegmentExchangedOverAStretchAreUndone) {
   const BodyModel body(model);
   std::mt19937 rng(7);
   std::vector<float> xyz = arm_take(model, rng);
-  std::vector<std::int32_t> right = right_labels();
-  for (int f = 27; f < 30; ++f)
-    for (int m : {1, 2}) {
-      for (int c = 0; c < 3; ++c) xyz[static_cast<size_t>((f * kMarkers + m) * 3 + c)] = std::nanf("");
-      right[static_cast<size_t>(f * kMarkers + m)] = -1;
-    }
-  std::vector<std::int32_t> labels = right;
-  for (int f = 30; f < kFrames; ++f) {
-    labels[static_cast<size_t>(f * kMarkers + 1)] = 2;
-    labels[static_cast<size_t>(f * kMarkers + 2)] = 1;
-  }
+  std::vector<std::int32_t> right = right_labels(), labels;
+  hide_then_exchange(1, 2, xyz, right, labels);
   const PointFrames take{xyz.data(), kFrames, kMarkers};
   const double tolerance = 0.012 * body.height();
   std::vector<std::int32_t> chain = labels;
@@ -164,17 +163,12 @@ SkeletonModel block_model() {
 
 BlockTake block_take(const SkeletonModel& model, const std::vector<int>& moved, unsigned seed) {
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> angle(-3.14159, 3.14159), place(-1.0, 1.0);
-  std::normal_distribution<double> noise(0.0, 0.002);
-  const Eigen::MatrixX3d rest = model.rest();
   BlockTake out;
   for (int f = 0; f < kFrames; ++f) {
-    const Eigen::Matrix3d turn = Eigen::AngleAxisd(angle(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    const Eigen::Vector3d shift(place(rng), place(rng), 0.0);
+    const Eigen::MatrixX3d x = robust_test::random_rigid_pose(model.rest(), rng, 0.002, 1.0);
     for (int m = 0; m < 4; ++m) {
-      const Eigen::Vector3d x = turn * rest.row(m).transpose() + shift;
       const bool hidden = f == 34 && (m == 1 || m == 2);
-      for (int c = 0; c < 3; ++c) out.xyz.push_back(hidden ? std::nanf("") : static_cast<float>(x(c) + noise(rng)));
+      for (int c = 0; c < 3; ++c) out.xyz.push_back(hidden ? std::nanf("") : static_cast<float>(x(m, c)));
       out.right.push_back(hidden ? -1 : m);
       int label = hidden ? -1 : m;
       for (size_t i = 0; f >= 35 && i < moved.size(); ++i)
@@ -254,17 +248,13 @@ TEST(RobustChainCheck, ASteadyJointDistanceCountsInTheSumsWhenMeasured) {
   measured.set_geometry(static_cast<size_t>(foot), fs.shape, fs.lengths, spread);
 
   std::mt19937 rng(14);
-  std::uniform_real_distribution<double> angle(-3.14159, 3.14159), place(-1.0, 1.0);
-  std::normal_distribution<double> noise(0.0, 0.001);
   std::vector<float> xyz;
   std::vector<std::int32_t> right, labels;
   for (int f = 0; f < kFrames; ++f) {
-    const Eigen::Matrix3d turn = Eigen::AngleAxisd(angle(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    const Eigen::Vector3d shift(place(rng), place(rng), 0.0);
+    const Eigen::MatrixX3d x = robust_test::random_rigid_pose(rest, rng, 0.001, 1.0);
     for (int m = 0; m < 5; ++m) {
-      const Eigen::Vector3d x = turn * rest.row(m).transpose() + shift;
       const bool hidden = f == 34 && m >= 3;
-      for (int c = 0; c < 3; ++c) xyz.push_back(hidden ? std::nanf("") : static_cast<float>(x(c) + noise(rng)));
+      for (int c = 0; c < 3; ++c) xyz.push_back(hidden ? std::nanf("") : static_cast<float>(x(m, c)));
       right.push_back(hidden ? -1 : m);
       labels.push_back(hidden ? -1 : f >= 35 && m >= 3 ? 7 - m : m);
     }

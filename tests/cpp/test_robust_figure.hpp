@@ -1,5 +1,10 @@
-// The small stick figure shared by the robust labeler's C++ tests.
+// The small stick figure and the random rigid poses shared by the robust
+// labeler's C++ tests.
 #pragma once
+
+#include <random>
+
+#include <Eigen/Geometry>
 
 #include "mocaplabel/skeleton/skeleton_model.hpp"
 
@@ -26,6 +31,25 @@ inline SkeletonModel figure() {
       -0.25, 0.0, 1.25, -0.28, 0.04, 1.0,                        // arm_l
       0.25, 0.0, 1.25, 0.28, 0.04, 1.0;                          // arm_r
   return SkeletonModel(set, rest);
+}
+
+// One frame of a rigid body seen anew: `rest` turned about Z by a random
+// angle, moved in the ground plane by up to `place` metres, and `sigma`
+// metres of noise on every coordinate (rows as in rest; the draws: angle,
+// x, y, then the noise row by row).
+inline Eigen::MatrixX3d random_rigid_pose(const Eigen::MatrixX3d& rest, std::mt19937& rng, double sigma,
+                                          double place) {
+  std::uniform_real_distribution<double> angle(-3.14159, 3.14159), offset(-place, place);
+  std::normal_distribution<double> noise(0.0, sigma);
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(angle(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const double dx = offset(rng), dy = offset(rng);
+  const Eigen::Vector3d shift(dx, dy, 0.0);
+  Eigen::MatrixX3d out(rest.rows(), 3);
+  for (Eigen::Index r = 0; r < rest.rows(); ++r) {
+    out.row(r) = (turn * rest.row(r).transpose() + shift).transpose();
+    for (int c = 0; c < 3; ++c) out(r, c) += noise(rng);
+  }
+  return out;
 }
 
 }  // namespace robust_test

@@ -12,6 +12,7 @@
 #include "mocaplabel/robust/body_model.hpp"
 #include "mocaplabel/robust/label_shifts.hpp"
 #include "mocaplabel/skeleton/skeleton_model.hpp"
+#include "test_robust_figure.hpp"
 
 namespace mocaplabel::robust {
 namespace {
@@ -35,19 +36,16 @@ struct Take {
 // are on new fragments.
 Take block_take(const SkeletonModel& model, unsigned seed) {
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> angle(-3.14159, 3.14159), place(-1.0, 1.0);
-  std::normal_distribution<double> noise(0.0, 0.002);
-  const Eigen::MatrixX3d rest = model.rest();
+  Eigen::MatrixX3d rest(kSlots, 3);
+  rest.topRows(4) = model.rest();
+  rest.row(4) = model.rest().row(3) + Eigen::RowVector3d(0.06, 0.0, 0.0);  // the stray point, riding along
   Take t;
   for (int f = 0; f < kFrames; ++f) {
-    const Eigen::Matrix3d turn = Eigen::AngleAxisd(angle(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    const Eigen::Vector3d shift(place(rng), place(rng), 0.0);
+    const Eigen::MatrixX3d x = robust_test::random_rigid_pose(rest, rng, 0.002, 1.0);
     for (int s = 0; s < kSlots; ++s) {
       const bool marker = s < 4;
       const bool hidden = (f == 29 && (s == 1 || s == 2)) || (!marker && f < 30);
-      const Eigen::Vector3d x = marker ? Eigen::Vector3d(turn * rest.row(s).transpose() + shift)
-                                       : Eigen::Vector3d(turn * (rest.row(3).transpose() + Eigen::Vector3d(0.06, 0, 0)) + shift);
-      for (int c = 0; c < 3; ++c) t.xyz.push_back(hidden ? std::nanf("") : static_cast<float>(x(c) + noise(rng)));
+      for (int c = 0; c < 3; ++c) t.xyz.push_back(hidden ? std::nanf("") : static_cast<float>(x(s, c)));
       t.fragments.push_back(hidden ? -1 : f < 30 || s == 0 || s == 3 ? s : s + 10);
       t.right.push_back(hidden || !marker ? -1 : s);
     }

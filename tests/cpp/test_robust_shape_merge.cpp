@@ -23,16 +23,11 @@ constexpr int kFrames = 30;
 
 // The figure itself turned and moved at random each frame, 1 mm noise; slot = marker.
 std::vector<float> figure_take(const SkeletonModel& model, std::mt19937& rng) {
-  std::normal_distribution<double> noise(0.0, 0.001);
-  std::uniform_real_distribution<double> angle(-3.14159, 3.14159), place(-2.0, 2.0);
   std::vector<float> xyz;
   for (int f = 0; f < kFrames; ++f) {
-    const Eigen::Matrix3d rot = Eigen::AngleAxisd(angle(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    const Eigen::Vector3d shift(place(rng), place(rng), 0.0);
-    for (Eigen::Index r = 0; r < model.rest().rows(); ++r) {
-      const Eigen::Vector3d x = rot * model.rest().row(r).transpose() + shift;
-      for (int c = 0; c < 3; ++c) xyz.push_back(static_cast<float>(x[c] + noise(rng)));
-    }
+    const Eigen::MatrixX3d x = robust_test::random_rigid_pose(model.rest(), rng, 0.001, 2.0);
+    for (Eigen::Index r = 0; r < x.rows(); ++r)
+      for (int c = 0; c < 3; ++c) xyz.push_back(static_cast<float>(x(r, c)));
   }
   return xyz;
 }
