@@ -3,6 +3,10 @@
 // the segment's fit set are fitted rigidly to its (measured) reference shape;
 // when one sweep's labels fit far better, the other sweep's differing labels
 // of that segment lose their confidence, so the merge takes the better set.
+// Consecutive frames where the sweeps differ the same way are one decision,
+// on the residuals summed over them (frame by frame only where the sums do
+// not decide): a sweep keeps its labels from frame to frame, and deciding
+// each frame alone exchanged a barely told pair back and forth.
 #pragma once
 
 #include <cstdint>
