@@ -51,6 +51,10 @@ void define_robust(py::module_& m) {
                      "Over each stretch of frames where they are labeled, undo an exchange of the labels of two "
                      "markers of one segment, or three moved round, when the distances to the markers around them "
                      "fit clearly better undone (default True).")
+      .def_readwrite("witness_check", &RobustParams::witness_check,
+                     "Over each stretch of frames where they are labeled, undo an exchange of two markers of one "
+                     "segment that its own distances cannot tell apart, shown by markers of an adjacent segment whose "
+                     "distances to the two differ the same way over the rest of the take (default True).")
       .def_readwrite("shift_check", &RobustParams::shift_check,
                      "Undo labels shifted along a segment over a stretch (a label on a mate's point, its own point "
                      "unlabeled) when the segment's distances fit ten times better shifted back (default True; "

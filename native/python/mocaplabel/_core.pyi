@@ -109,6 +109,7 @@ class RobustParams:
     mirror_check: bool       # undo exchanges that mirror a segment, by the template's signs (True)
     chain_check: bool        # undo stretches of one-marker segments (elbow, wrist) exchanged (True)
     pair_check: bool         # the same for two (or three rotated) markers of one segment (True)
+    witness_check: bool      # undo a pair's exchange an adjacent segment's marker shows (True)
     shift_check: bool        # undo labels shifted along a segment onto a free point (True)
     shape_merge: bool        # where the sweeps differ on a segment, the one fitting its shape far better (True)
     fragment_vote: bool      # drop coexisting claims, then one label per fragment unless it swapped (True)

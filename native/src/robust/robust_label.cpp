@@ -22,6 +22,7 @@
 #include "mocaplabel/robust/sweep_merge.hpp"
 #include "mocaplabel/robust/take_pieces.hpp"
 #include "mocaplabel/robust/tracker.hpp"
+#include "mocaplabel/robust/witness_check.hpp"
 
 namespace mocaplabel::robust {
 namespace {
@@ -241,6 +242,11 @@ Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const
     vote_fragments(take.frames, take.points, n_markers, fragments, out.labels.data(), out.confidence.data(),
                    !params.cut_swaps);
   }
+  // On the voted labels, one per fragment: before the vote a pair's labels
+  // can still alternate frame by frame where the sweeps differed, and a
+  // witness's sign with them.
+  if (params.witness_check)
+    exchange_witnessed_stretches(templ, take, fragments, out.labels.data(), params.length_tolerance * templ.height());
 
   for (size_t c = 0; c < cells; ++c)
     if (out.labels[c] >= 0 && out.confidence[c] < params.min_confidence) out.labels[c] = -1, out.confidence[c] = 0.0f;

@@ -55,6 +55,10 @@ struct RobustParams {
   // upper markers), which the take-level checks only undo when the whole
   // take is exchanged.
   bool pair_check = true;
+  // The same for two of a segment's markers its own distances cannot tell
+  // apart, by a marker of an adjacent segment whose distances to the two
+  // differ the same way over the take (witness_check.hpp).
+  bool witness_check = true;
   // Undo labels shifted along a segment onto its points and a free one
   // (label_shifts.hpp; needs fragments).
   bool shift_check = true;

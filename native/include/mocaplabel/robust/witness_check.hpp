@@ -1,0 +1,39 @@
+// Stretch-level check for two markers of one segment that the segment's own
+// distances cannot tell apart: a forearm's two wrist markers (the distance
+// between them is all the segment has), a thigh's lateral and medial knee
+// markers (as far from the thigh marker both). A marker of an adjacent
+// segment, a witness, often can: the elbow marker is 5 mm farther from one
+// wrist marker than from the other in every frame of a run, the lateral ankle
+// nearer the lateral knee. Distances across a joint follow the pose, but the
+// difference of two of them to one witness often keeps its sign and size;
+// the take shows which, and a stretch where it is the other way round is the
+// pair exchanged.
+#pragma once
+
+#include <cstdint>
+
+#include "mocaplabel/core/point_frames.hpp"
+#include "mocaplabel/robust/body_model.hpp"
+
+namespace mocaplabel::robust {
+
+// For every two own markers (a, b) of a segment that its other markers do
+// not tell apart (every distance to them differs by less than a tolerance;
+// the rest are the pair check's, chain_check.hpp), and every own marker e of
+// an adjacent segment: D = |a - e| - |b - e| per frame as labeled. e is a
+// witness where the take shows D with the template's sign in at least a
+// third of its frames, that sign steady along the fragments (it turns over
+// in at most 1 % of the frames: not a difference that follows the pose) and
+// its size well clear of its spread and of the noise. Over each stretch where
+// a and b are labeled on the same fragments, the pair is exchanged when its
+// witnesses show D the other way round beyond doubt (the mean at least half
+// the take's size the other way, four standard errors from zero; two
+// witnesses where the pair has two) and none shows it as labeled.
+// fragments: (frames x points) trajectory ids, -1 = none; may be null.
+// labels: (frames x points), updated in place. tolerance: the length
+// tolerance (metres, at the template's size). Returns how many stretches
+// were exchanged.
+int exchange_witnessed_stretches(const BodyModel& body, const PointFrames& take, const std::int32_t* fragments,
+                                 std::int32_t* labels, double tolerance);
+
+}  // namespace mocaplabel::robust

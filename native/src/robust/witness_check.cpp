@@ -1,0 +1,273 @@
+#include "mocaplabel/robust/witness_check.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+namespace mocaplabel::robust {
+namespace {
+
+// A witness's sign (the template's) must hold in this share of the take's
+// frames at least, over at least this many frames: a stretch exchanged is
+// the rest, and may be most of it (the MAC jump's knee pair, 57 %).
+constexpr double kSignShare = 1.0 / 3.0;
+constexpr Index kMinTakeFrames = 20;
+// Its sign may turn over along the fragments in at most this share of the
+// frames (noise near zero): more is a difference that follows the pose.
+constexpr double kMaxFlipShare = 0.01;
+// Its size (mean of the frames with its sign) at least this many times
+// their spread: the two signs are told apart frame by frame.
+constexpr double kSeparation = 2.0;
+// A stretch is judged over at least this many frames with the witness, by
+// its mean: at least this share of the take's size the other way (and the
+// template's difference at least this share of the take's), and this many
+// standard errors from zero.
+constexpr Index kMinStretch = 10;
+constexpr double kMinShare = 0.5;
+constexpr double kStandardErrors = 4.0;
+// Differences under this share of the length tolerance are noise (as the
+// shape merge's residuals).
+constexpr double kNoise = 0.1;
+
+struct Moments {
+  Index n = 0;
+  double sum = 0.0, sum2 = 0.0;
+  void add(double v) { ++n, sum += v, sum2 += v * v; }
+  double mean() const { return sum / static_cast<double>(n); }
+  double sd() const { return std::sqrt(std::max(0.0, sum2 / static_cast<double>(n) - mean() * mean())); }
+};
+
+// A pair (a, b) of one segment's markers and a marker e of an adjacent
+// segment; D = |a - e| - |b - e|, counted with the template's sign.
+struct Witness {
+  int a = -1, b = -1, e = -1;
+  double sign = 1.0, template_size = 0.0;  // of D in the template
+  Moments agree;  // the take's frames where D has the template's sign
+  Index against = 0;
+  // Sign changes from one frame to the next with all three labels on the
+  // same fragments: the pose turning D over (a knee flexing), not labels.
+  Index flips = 0, last_frame = -2;
+  std::array<std::int32_t, 3> last_fragments{};
+  bool last_agreed = false;
+  double size = 0.0, spread = 0.0;  // the agreeing frames' mean and sd; size 0: no witness
+  Moments stretch;                  // the open stretch's frames
+};
+
+struct Pair {
+  int set = -1, a = -1, b = -1;
+  std::vector<size_t> witnesses;
+  Index begin = -1;  // the open stretch's first frame, -1 = none
+  std::int32_t frag_a = -1, frag_b = -1;
+};
+
+// Whether the segment's other own markers tell rows i and j apart: some
+// distance to them differs by a tolerance (the pair check's votes need that).
+bool told_apart_by_own(const FitSet& set, int i, int j, double tolerance) {
+  for (int c = 0; c < set.own; ++c)
+    if (c != i && c != j && std::abs(set.lengths(i, c) - set.lengths(j, c)) >= tolerance) return true;
+  return false;
+}
+
+// Every pair its segment cannot tell apart, with every marker of the
+// adjacent segments as a candidate witness.
+void candidates(const BodyModel& body, double tolerance, std::vector<Pair>& pairs, std::vector<Witness>& witnesses) {
+  const auto& sets = body.fit_sets();
+  const Eigen::MatrixX3d& rest = body.rest();
+  for (size_t k = 0; k < sets.size(); ++k) {
+    const FitSet& set = sets[k];
+    for (int i = 0; i < set.own; ++i)
+      for (int j = i + 1; j < set.own; ++j) {
+        if (told_apart_by_own(set, i, j, tolerance)) continue;
+        Pair p;
+        p.set = static_cast<int>(k);
+        p.a = set.markers[static_cast<size_t>(i)], p.b = set.markers[static_cast<size_t>(j)];
+        for (size_t q : body.adjacent_sets(k))
+          for (int r = 0; r < sets[q].own; ++r) {
+            Witness w;
+            w.a = p.a, w.b = p.b, w.e = sets[q].markers[static_cast<size_t>(r)];
+            const double d = (rest.row(w.a) - rest.row(w.e)).norm() - (rest.row(w.b) - rest.row(w.e)).norm();
+            if (d == 0.0) continue;
+            w.sign = d > 0.0 ? 1.0 : -1.0;
+            w.template_size = std::abs(d) * body.scale();
+            p.witnesses.push_back(witnesses.size());
+            witnesses.push_back(w);
+          }
+        if (!p.witnesses.empty()) pairs.push_back(std::move(p));
+      }
+  }
+}
+
+// Labels to slots, one frame at a time.
+class LabelSlots {
+ public:
+  LabelSlots(const PointFrames& take, const std::int32_t* labels, int markers)
+      : take_(take), labels_(labels), slot_(static_cast<size_t>(markers)) {}
+  void frame(Index f) {
+    std::fill(slot_.begin(), slot_.end(), Index{-1});
+    for (Index s = 0; s < take_.points; ++s) {
+      const std::int32_t m = labels_[f * take_.points + s];
+      if (m >= 0 && m < static_cast<std::int32_t>(slot_.size())) slot_[static_cast<size_t>(m)] = s;
+    }
+  }
+  Index operator[](int m) const { return slot_[static_cast<size_t>(m)]; }
+
+ private:
+  const PointFrames& take_;
+  const std::int32_t* labels_;
+  std::vector<Index> slot_;
+};
+
+double difference(const PointFrames& take, Index f, Index sa, Index sb, Index se) {
+  const Eigen::Vector3d e = take.at(f, se);
+  return (take.at(f, sa) - e).norm() - (take.at(f, sb) - e).norm();
+}
+
+// The take as labeled: which candidates keep their sign along the
+// fragments and are told apart from the other sign, and at what size.
+bool measure_witnesses(const PointFrames& take, const std::int32_t* fragments, LabelSlots& slot,
+                       std::vector<Witness>& witnesses, double noise) {
+  auto fragment = [&](Index f, Index s) { return fragments ? fragments[f * take.points + s] : std::int32_t{-1}; };
+  for (Index f = 0; f < take.frames; ++f) {
+    slot.frame(f);
+    for (Witness& w : witnesses) {
+      const Index sa = slot[w.a], sb = slot[w.b], se = slot[w.e];
+      if (sa < 0 || sb < 0 || se < 0) continue;
+      const double v = w.sign * difference(take, f, sa, sb, se);
+      if (v > 0.0) w.agree.add(v);
+      else ++w.against;
+      const std::array<std::int32_t, 3> frags{fragment(f, sa), fragment(f, sb), fragment(f, se)};
+      if (w.last_frame == f - 1 && frags == w.last_fragments && (v > 0.0) != w.last_agreed) ++w.flips;
+      w.last_frame = f, w.last_fragments = frags, w.last_agreed = v > 0.0;
+    }
+  }
+  bool any = false;
+  for (Witness& w : witnesses) {
+    const auto seen = static_cast<double>(w.agree.n + w.against);
+    if (w.agree.n < kMinTakeFrames || static_cast<double>(w.agree.n) < kSignShare * seen) continue;
+    if (static_cast<double>(w.flips) > kMaxFlipShare * seen) continue;
+    const double size = w.agree.mean(), spread = w.agree.sd();
+    if (size < noise || size < kSeparation * spread || w.template_size < kMinShare * size) continue;
+    w.size = size, w.spread = spread;
+    any = true;
+  }
+  return any;
+}
+
+// What a closed stretch's witnesses show: the pair exchanged when enough of
+// them show it the other way round (two where the pair has two: a witness's
+// own label can be wrong over the stretch, an acromion's label on the other
+// acromion shows the temples exchanged) and none as labeled.
+struct Evidence {
+  int against = 0;
+  double mismatch = 0.0;  // summed |mean / size + 1| of those: 0 = exactly the take's the other way round
+  bool exchanged = false;
+};
+
+Evidence judge(const Pair& p, const std::vector<Witness>& witnesses, double noise) {
+  Evidence out;
+  for (size_t wi : p.witnesses) {
+    const Witness& w = witnesses[wi];
+    const Moments& m = w.stretch;
+    if (m.n < kMinStretch) continue;
+    const double mean = m.mean();
+    const double se = std::max(m.sd(), noise) / std::sqrt(static_cast<double>(m.n));
+    // Exchanged, the difference is the take's the other way round; far
+    // beyond that it is no exchange of the two (a third marker's label on
+    // one of their points), so the witness speaks against it.
+    const bool beyond = mean < -(1.0 + kMinShare) * w.size - kSeparation * w.spread;
+    if ((mean > kMinShare * w.size && mean > kStandardErrors * se) || beyond) return {};
+    if (mean < -kMinShare * w.size && mean < -kStandardErrors * se) {
+      ++out.against;
+      out.mismatch += std::abs(mean / w.size + 1.0);
+    }
+  }
+  out.exchanged = out.against > 0 && out.against >= std::min<int>(2, static_cast<int>(p.witnesses.size()));
+  return out;
+}
+
+// A stretch a pair's witnesses show exchanged.
+struct Candidate {
+  size_t pair;
+  Index begin, end;
+  Evidence evidence;
+};
+
+void exchange(const Pair& p, Index begin, Index end, const PointFrames& take, std::int32_t* labels) {
+  for (Index c = begin * take.points; c < end * take.points; ++c) {
+    if (labels[c] == p.a) labels[c] = p.b;
+    else if (labels[c] == p.b) labels[c] = p.a;
+  }
+}
+
+}  // namespace
+
+int exchange_witnessed_stretches(const BodyModel& body, const PointFrames& take, const std::int32_t* fragments,
+                                 std::int32_t* labels, double tolerance) {
+  const double noise = kNoise * tolerance;
+  std::vector<Pair> pairs;
+  std::vector<Witness> witnesses;
+  candidates(body, tolerance, pairs, witnesses);
+  LabelSlots slot(take, labels, body.marker_count());
+  if (pairs.empty() || !measure_witnesses(take, fragments, slot, witnesses, noise)) return 0;
+  for (Pair& p : pairs)
+    p.witnesses.erase(std::remove_if(p.witnesses.begin(), p.witnesses.end(),
+                                     [&](size_t w) { return witnesses[w].size == 0.0; }),
+                      p.witnesses.end());
+
+  std::vector<Candidate> found;
+  auto close = [&](size_t k, Index end) {
+    Pair& p = pairs[k];
+    if (p.begin >= 0) {
+      const Evidence e = judge(p, witnesses, noise);
+      if (e.exchanged) found.push_back({k, p.begin, end, e});
+    }
+    for (size_t wi : p.witnesses) witnesses[wi].stretch = Moments{};
+    p.begin = -1;
+  };
+  auto fragment = [&](Index f, Index s) { return fragments ? fragments[f * take.points + s] : std::int32_t{-1}; };
+  // Stretches as in the pair check: both labeled, on the same fragments.
+  for (Index f = 0; f < take.frames; ++f) {
+    slot.frame(f);
+    for (size_t k = 0; k < pairs.size(); ++k) {
+      Pair& p = pairs[k];
+      if (p.witnesses.empty()) continue;
+      const Index sa = slot[p.a], sb = slot[p.b];
+      if (sa < 0 || sb < 0) {
+        close(k, f);
+        p.frag_a = p.frag_b = -1;
+        continue;
+      }
+      const std::int32_t fa = fragment(f, sa), fb = fragment(f, sb);
+      if (fragments && (fa < 0 || fb < 0 || fa != p.frag_a || fb != p.frag_b)) close(k, f);
+      p.frag_a = fa, p.frag_b = fb;
+      if (p.begin < 0) p.begin = f;
+      for (size_t wi : p.witnesses) {
+        Witness& w = witnesses[wi];
+        if (slot[w.e] >= 0) w.stretch.add(w.sign * difference(take, f, sa, sb, slot[w.e]));
+      }
+    }
+  }
+  for (size_t k = 0; k < pairs.size(); ++k) close(k, take.frames);
+
+  // One exchange per segment and frame: the true exchange of two of three
+  // markers makes the other two pairs look exchanged too (a label of each
+  // on a wrong point), so where a segment's candidates overlap, the one
+  // more witnesses show, and more exactly, is taken.
+  std::sort(found.begin(), found.end(), [](const Candidate& x, const Candidate& y) {
+    if (x.evidence.against != y.evidence.against) return x.evidence.against > y.evidence.against;
+    return x.evidence.mismatch / x.evidence.against < y.evidence.mismatch / y.evidence.against;
+  });
+  std::vector<const Candidate*> taken;
+  for (const Candidate& c : found) {
+    const bool overlaps = std::any_of(taken.begin(), taken.end(), [&](const Candidate* t) {
+      return pairs[t->pair].set == pairs[c.pair].set && t->begin < c.end && c.begin < t->end;
+    });
+    if (overlaps) continue;
+    taken.push_back(&c);
+    exchange(pairs[c.pair], c.begin, c.end, take, labels);
+  }
+  return static_cast<int>(taken.size());
+}
+
+}  // namespace mocaplabel::robust
