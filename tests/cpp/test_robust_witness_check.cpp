@@ -1,9 +1,10 @@
 // The witness check: a forearm with two wrist markers, which its own
 // distance cannot tell apart, and the elbow marker of the upper arm, a
 // different distance from each. The labels of the two exchanged over a
-// stretch are undone when the take shows the difference the template's way
-// elsewhere; left alone when the take mostly shows it the other way, or when
-// the difference turns over with the pose.
+// stretch, or one on the other's point with its own point free, are undone
+// when the take shows the difference the template's way elsewhere; left
+// alone when the take mostly shows it the other way, or when the difference
+// turns over with the pose.
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -91,6 +92,26 @@ TEST(RobustWitnessCheck, WristMarkersExchangedOverAStretchAreUndoneByTheElbow) {
   EXPECT_EQ(x.labels, x.right);
   // Right labels stay as they are.
   EXPECT_EQ(exchange_witnessed_stretches(body, take, x.fragments.data(), x.labels.data(), tolerance), 0);
+  EXPECT_EQ(x.labels, x.right);
+}
+
+// From frame 40 to 59 the medial marker's label on the lateral marker's
+// point and the medial point unlabeled (a label back after a gap on its
+// mate's point): the unlabeled point at the pair's distance stands in for
+// the medial marker, and the elbow shows the two the other way round.
+TEST(RobustWitnessCheck, ALabelOnItsMatesPointMovesToTheFreePoint) {
+  const SkeletonModel model = forearm_model(Eigen::Vector3d::Zero());
+  const BodyModel body(model);
+  std::mt19937 rng(10);
+  std::uniform_real_distribution<double> twist(-0.5, 0.5);
+  const std::vector<float> xyz = forearm_take(model, 1.57, [&](int) { return twist(rng); }, rng);
+  const PointFrames take{xyz.data(), kFrames, kMarkers};
+  Labels x({40, 60}, 0, 0);
+  for (int f = 40; f < 60; ++f) {
+    x.labels[static_cast<size_t>(f * kMarkers + kLat)] = kMed;
+    x.labels[static_cast<size_t>(f * kMarkers + kMed)] = -1;
+  }
+  EXPECT_EQ(exchange_witnessed_stretches(body, take, x.fragments.data(), x.labels.data(), 0.012 * body.height()), 1);
   EXPECT_EQ(x.labels, x.right);
 }
 

@@ -57,8 +57,13 @@ struct Witness {
 struct Pair {
   int set = -1, a = -1, b = -1;
   std::vector<size_t> witnesses;
-  Index begin = -1;  // the open stretch's first frame, -1 = none
+  Moments length;  // |a - b| in the take as labeled
+  // The open stretch: its first frame (-1 = none), the fragments of a's and
+  // b's points, and which of the two is labeled when the other's point is
+  // an unlabeled one (-1: both labeled).
+  Index begin = -1;
   std::int32_t frag_a = -1, frag_b = -1;
+  int lone = -1;
 };
 
 // Whether the segment's other own markers tell rows i and j apart: some
@@ -124,12 +129,15 @@ double difference(const PointFrames& take, Index f, Index sa, Index sb, Index se
 }
 
 // The take as labeled: which candidates keep their sign along the
-// fragments and are told apart from the other sign, and at what size.
+// fragments and are told apart from the other sign, and at what size; how
+// far apart each pair is.
 bool measure_witnesses(const PointFrames& take, const std::int32_t* fragments, LabelSlots& slot,
-                       std::vector<Witness>& witnesses, double noise) {
+                       std::vector<Pair>& pairs, std::vector<Witness>& witnesses, double noise) {
   auto fragment = [&](Index f, Index s) { return fragments ? fragments[f * take.points + s] : std::int32_t{-1}; };
   for (Index f = 0; f < take.frames; ++f) {
     slot.frame(f);
+    for (Pair& p : pairs)
+      if (slot[p.a] >= 0 && slot[p.b] >= 0) p.length.add((take.at(f, slot[p.a]) - take.at(f, slot[p.b])).norm());
     for (Witness& w : witnesses) {
       const Index sa = slot[w.a], sb = slot[w.b], se = slot[w.e];
       if (sa < 0 || sb < 0 || se < 0) continue;
@@ -186,12 +194,49 @@ Evidence judge(const Pair& p, const std::vector<Witness>& witnesses, double nois
   return out;
 }
 
-// A stretch a pair's witnesses show exchanged.
+// A stretch a pair's witnesses show exchanged. lone >= 0: one of the two
+// was labeled (lone), the other's point unlabeled, on fragment free.
 struct Candidate {
   size_t pair;
   Index begin, end;
   Evidence evidence;
+  int lone;
+  std::int32_t free;
 };
+
+// The one unlabeled point of frame f, on a fragment, at the pair's length
+// (within the tolerance) from slot s; -1 when none or several.
+Index free_mate(const PointFrames& take, const std::int32_t* fragments, const std::int32_t* labels, Index f,
+                Index s, double length, double tolerance) {
+  const Eigen::Vector3d x = take.at(f, s);
+  Index found = -1;
+  for (Index q = 0; q < take.points; ++q) {
+    const Index c = f * take.points + q;
+    if (labels[c] >= 0 || fragments[c] < 0 || !take.present(f, q)) continue;
+    if (std::abs((take.at(f, q) - x).norm() - length) >= tolerance) continue;
+    if (found >= 0) return -1;
+    found = q;
+  }
+  return found;
+}
+
+// The lone label moves to the free fragment's point, the other label to
+// the point the lone one held.
+void shift(const Pair& p, const Candidate& c, const PointFrames& take, const std::int32_t* fragments,
+           std::int32_t* labels) {
+  const int other = c.lone == p.a ? p.b : p.a;
+  for (Index f = c.begin; f < c.end; ++f) {
+    Index held = -1, free = -1;
+    for (Index s = 0; s < take.points; ++s) {
+      const Index cell = f * take.points + s;
+      if (labels[cell] == c.lone) held = cell;
+      else if (labels[cell] < 0 && fragments[cell] == c.free) free = cell;
+    }
+    if (held < 0 || free < 0) continue;
+    labels[held] = other;
+    labels[free] = c.lone;
+  }
+}
 
 void exchange(const Pair& p, Index begin, Index end, const PointFrames& take, std::int32_t* labels) {
   for (Index c = begin * take.points; c < end * take.points; ++c) {
@@ -209,7 +254,7 @@ int exchange_witnessed_stretches(const BodyModel& body, const PointFrames& take,
   std::vector<Witness> witnesses;
   candidates(body, tolerance, pairs, witnesses);
   LabelSlots slot(take, labels, body.marker_count());
-  if (pairs.empty() || !measure_witnesses(take, fragments, slot, witnesses, noise)) return 0;
+  if (pairs.empty() || !measure_witnesses(take, fragments, slot, pairs, witnesses, noise)) return 0;
   for (Pair& p : pairs)
     p.witnesses.erase(std::remove_if(p.witnesses.begin(), p.witnesses.end(),
                                      [&](size_t w) { return witnesses[w].size == 0.0; }),
@@ -220,27 +265,38 @@ int exchange_witnessed_stretches(const BodyModel& body, const PointFrames& take,
     Pair& p = pairs[k];
     if (p.begin >= 0) {
       const Evidence e = judge(p, witnesses, noise);
-      if (e.exchanged) found.push_back({k, p.begin, end, e});
+      if (e.exchanged) found.push_back({k, p.begin, end, e, p.lone, p.lone == p.a ? p.frag_b : p.frag_a});
     }
     for (size_t wi : p.witnesses) witnesses[wi].stretch = Moments{};
     p.begin = -1;
   };
   auto fragment = [&](Index f, Index s) { return fragments ? fragments[f * take.points + s] : std::int32_t{-1}; };
   // Stretches as in the pair check: both labeled, on the same fragments.
+  // Where one of the two is labeled and the other's label on no point (a
+  // label back after a gap on its mate's point, its own point left free),
+  // the one unlabeled point at the pair's distance stands in for the other.
   for (Index f = 0; f < take.frames; ++f) {
     slot.frame(f);
     for (size_t k = 0; k < pairs.size(); ++k) {
       Pair& p = pairs[k];
       if (p.witnesses.empty()) continue;
-      const Index sa = slot[p.a], sb = slot[p.b];
+      Index sa = slot[p.a], sb = slot[p.b];
+      int lone = -1;
+      if (fragments && (sa < 0) != (sb < 0) && p.length.n > 0) {
+        const Index q = free_mate(take, fragments, labels, f, sa >= 0 ? sa : sb, p.length.mean(), tolerance);
+        if (q >= 0) {
+          lone = sa >= 0 ? p.a : p.b;
+          (sa >= 0 ? sb : sa) = q;
+        }
+      }
       if (sa < 0 || sb < 0) {
         close(k, f);
         p.frag_a = p.frag_b = -1;
         continue;
       }
       const std::int32_t fa = fragment(f, sa), fb = fragment(f, sb);
-      if (fragments && (fa < 0 || fb < 0 || fa != p.frag_a || fb != p.frag_b)) close(k, f);
-      p.frag_a = fa, p.frag_b = fb;
+      if (fragments && (fa < 0 || fb < 0 || fa != p.frag_a || fb != p.frag_b || lone != p.lone)) close(k, f);
+      p.frag_a = fa, p.frag_b = fb, p.lone = lone;
       if (p.begin < 0) p.begin = f;
       for (size_t wi : p.witnesses) {
         Witness& w = witnesses[wi];
@@ -265,7 +321,8 @@ int exchange_witnessed_stretches(const BodyModel& body, const PointFrames& take,
     });
     if (overlaps) continue;
     taken.push_back(&c);
-    exchange(pairs[c.pair], c.begin, c.end, take, labels);
+    if (c.lone < 0) exchange(pairs[c.pair], c.begin, c.end, take, labels);
+    else shift(pairs[c.pair], c, take, fragments, labels);
   }
   return static_cast<int>(taken.size());
 }
