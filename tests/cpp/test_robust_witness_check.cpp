@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -36,18 +37,20 @@ SkeletonModel forearm_model(const Eigen::Vector3d& elbow_offset) {
 }
 
 // slot = marker: the body turned and moved at random; the forearm bent
-// about the elbow joint by up to `bend` radians and turned about its own
-// axis by twist(frame) radians; 2 mm of noise.
-template <class Twist>
-std::vector<float> forearm_take(const SkeletonModel& model, double bend_max, Twist twist, std::mt19937& rng) {
-  std::uniform_real_distribution<double> angle(-3.14159, 3.14159), bend(0.0, bend_max), place(-1.0, 1.0);
-  std::normal_distribution<double> noise(0.0, 0.002);
+// about the elbow joint and turned about its own axis by pose(frame) =
+// (bend, twist) radians; 1 mm of noise (the figure is 0.75 m tall, so its
+// steady distances must stay within 4.5 mm).
+template <class Pose>
+std::vector<float> forearm_take(const SkeletonModel& model, Pose pose, std::mt19937& rng) {
+  std::uniform_real_distribution<double> angle(-3.14159, 3.14159), place(-1.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 0.001);
   const Eigen::MatrixX3d rest = model.rest();
   const Eigen::Vector3d axis = (0.5 * (rest.row(kMed) + rest.row(kLat)).transpose() - kJoint).normalized();
   std::vector<float> xyz;
   for (int f = 0; f < kFrames; ++f) {
-    const Eigen::Matrix3d forearm = Eigen::AngleAxisd(bend(rng), Eigen::Vector3d::UnitY()).toRotationMatrix() *
-                                    Eigen::AngleAxisd(twist(f), axis).toRotationMatrix();
+    const auto [bend, twist] = pose(f);
+    const Eigen::Matrix3d forearm = Eigen::AngleAxisd(bend, Eigen::Vector3d::UnitY()).toRotationMatrix() *
+                                    Eigen::AngleAxisd(twist, axis).toRotationMatrix();
     const Eigen::Matrix3d turn = Eigen::AngleAxisd(angle(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
     const Eigen::Vector3d shift(place(rng), place(rng), 0.0);
     for (int r = 0; r < kMarkers; ++r) {
@@ -58,6 +61,12 @@ std::vector<float> forearm_take(const SkeletonModel& model, double bend_max, Twi
     }
   }
   return xyz;
+}
+
+// Bent by up to 90 degrees and turned by up to half a radian either way, at random.
+std::vector<float> random_forearm_take(const SkeletonModel& model, std::mt19937& rng) {
+  std::uniform_real_distribution<double> bend(0.0, 1.57), twist(-0.5, 0.5);
+  return forearm_take(model, [&](int) { return std::pair{bend(rng), twist(rng)}; }, rng);
 }
 
 struct Labels {
@@ -83,8 +92,7 @@ TEST(RobustWitnessCheck, WristMarkersExchangedOverAStretchAreUndoneByTheElbow) {
   const SkeletonModel model = forearm_model(Eigen::Vector3d::Zero());
   const BodyModel body(model);
   std::mt19937 rng(7);
-  std::uniform_real_distribution<double> twist(-0.5, 0.5);
-  const std::vector<float> xyz = forearm_take(model, 1.57, [&](int) { return twist(rng); }, rng);
+  const std::vector<float> xyz = random_forearm_take(model, rng);
   const PointFrames take{xyz.data(), kFrames, kMarkers};
   const double tolerance = 0.012 * body.height();
   Labels x({40, 60}, 40, 60);
@@ -103,8 +111,7 @@ TEST(RobustWitnessCheck, ALabelOnItsMatesPointMovesToTheFreePoint) {
   const SkeletonModel model = forearm_model(Eigen::Vector3d::Zero());
   const BodyModel body(model);
   std::mt19937 rng(10);
-  std::uniform_real_distribution<double> twist(-0.5, 0.5);
-  const std::vector<float> xyz = forearm_take(model, 1.57, [&](int) { return twist(rng); }, rng);
+  const std::vector<float> xyz = random_forearm_take(model, rng);
   const PointFrames take{xyz.data(), kFrames, kMarkers};
   Labels x({40, 60}, 0, 0);
   for (int f = 40; f < 60; ++f) {
@@ -122,8 +129,7 @@ TEST(RobustWitnessCheck, ATakeMostlyTheOtherWayRoundIsLeftAlone) {
   const SkeletonModel model = forearm_model(Eigen::Vector3d::Zero());
   const BodyModel body(model);
   std::mt19937 rng(8);
-  std::uniform_real_distribution<double> twist(-0.5, 0.5);
-  const std::vector<float> xyz = forearm_take(model, 1.57, [&](int) { return twist(rng); }, rng);
+  const std::vector<float> xyz = random_forearm_take(model, rng);
   const PointFrames take{xyz.data(), kFrames, kMarkers};
   Labels x({20}, 20, kFrames);
   const std::vector<std::int32_t> before = x.labels;
@@ -131,19 +137,39 @@ TEST(RobustWitnessCheck, ATakeMostlyTheOtherWayRoundIsLeftAlone) {
   EXPECT_EQ(x.labels, before);
 }
 
-// The elbow marker 8 cm off the joint: turned 1 rad about its axis one way
-// the forearm puts the lateral wrist marker 1 cm farther from it than the
-// medial one (as the template), turned half a radian the other way 0.9 cm
-// nearer, as if exchanged. Turned that other way in frames 10-19, 40-49 and 70-79, where the trajectories
+// The elbow marker 8 cm off the joint's axis: at rest the lateral wrist
+// marker is 5 mm farther from it than the medial one, turned 0.4 rad about
+// the forearm 3.5 mm nearer, as if exchanged; its distances change by 4 mm
+// only. Turned so in frames 10-19, 40-49 and 70-79, where the trajectories
 // of 40-49 begin and end there: the right labels there look exchanged, but
-// the difference turns over along the trajectories too, so it is no witness.
-TEST(RobustWitnessCheck, ADifferenceThatTurnsOverWithThePoseIsNoWitness) {
-  const SkeletonModel model = forearm_model(Eigen::Vector3d(0.0, 0.08, 0.0));
+// the difference also turns over along the trajectories, so it is no witness.
+TEST(RobustWitnessCheck, ADifferenceThatTurnsOverAlongTheTrajectoriesIsNoWitness) {
+  const SkeletonModel model = forearm_model(Eigen::Vector3d(-0.08, 0.01, 0.0));
   const BodyModel body(model);
   std::mt19937 rng(9);
-  const std::vector<float> xyz = forearm_take(model, 0.1, [](int f) { return (f / 10) % 3 == 1 ? -0.5 : 1.0; }, rng);
+  const std::vector<float> xyz =
+      forearm_take(model, [](int f) { return std::pair{0.0, (f / 10) % 3 == 1 ? 0.4 : 0.0}; }, rng);
   const PointFrames take{xyz.data(), kFrames, kMarkers};
   Labels x({40, 50}, 0, 0);
+  EXPECT_EQ(exchange_witnessed_stretches(body, take, x.fragments.data(), x.labels.data(), 0.012 * body.height()), 0);
+  EXPECT_EQ(x.labels, x.right);
+}
+
+// The elbow marker off the flexion axis: bent 0-0.8 rad the lateral wrist
+// marker is 1.5 cm farther from it (as the template), bent 1.5 rad 1.3 cm
+// nearer, in frames 10-19, 40-49 and 70-79, each a trajectory of its own:
+// the sign turns over only where the trajectories change, as a labeling
+// error would, but the distances follow the bend (1.6 cm spread), so the
+// marker is no witness.
+TEST(RobustWitnessCheck, AMarkerWhoseDistancesFollowThePoseIsNoWitness) {
+  const SkeletonModel model = forearm_model(Eigen::Vector3d(-0.08, 0.04, -0.04));
+  const BodyModel body(model);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> bend(0.0, 0.8);
+  const std::vector<float> xyz =
+      forearm_take(model, [&](int f) { return std::pair{(f / 10) % 3 == 1 ? 1.5 : bend(rng), 0.0}; }, rng);
+  const PointFrames take{xyz.data(), kFrames, kMarkers};
+  Labels x({10, 20, 40, 50, 70, 80}, 0, 0);
   EXPECT_EQ(exchange_witnessed_stretches(body, take, x.fragments.data(), x.labels.data(), 0.012 * body.height()), 0);
   EXPECT_EQ(x.labels, x.right);
 }

@@ -16,6 +16,10 @@ constexpr Index kMinTakeFrames = 20;
 // Its sign may turn over along the fragments in at most this share of the
 // frames (noise near zero): more is a difference that follows the pose.
 constexpr double kMaxFlipShare = 0.01;
+// Both its distances steady across the joint: spread under half the
+// length tolerance, as the pair check's steady joint distances (an elbow
+// marker to the wrist markers; a toe to the shank markers follows the ankle).
+constexpr double kSteadySpread = 0.5;
 // Its size (mean of the frames with its sign) at least this many times
 // their spread: the two signs are told apart frame by frame.
 constexpr double kSeparation = 2.0;
@@ -45,6 +49,7 @@ struct Witness {
   double sign = 1.0, template_size = 0.0;  // of D in the template
   Moments agree;  // the take's frames where D has the template's sign
   Index against = 0;
+  Moments to_a, to_b;  // |a - e| and |b - e| over the agreeing frames
   // Sign changes from one frame to the next with all three labels on the
   // same fragments: the pose turning D over (a knee flexing), not labels.
   Index flips = 0, last_frame = -2;
@@ -132,7 +137,7 @@ double difference(const PointFrames& take, Index f, Index sa, Index sb, Index se
 // fragments and are told apart from the other sign, and at what size; how
 // far apart each pair is.
 bool measure_witnesses(const PointFrames& take, const std::int32_t* fragments, LabelSlots& slot,
-                       std::vector<Pair>& pairs, std::vector<Witness>& witnesses, double noise) {
+                       std::vector<Pair>& pairs, std::vector<Witness>& witnesses, double noise, double steady) {
   auto fragment = [&](Index f, Index s) { return fragments ? fragments[f * take.points + s] : std::int32_t{-1}; };
   for (Index f = 0; f < take.frames; ++f) {
     slot.frame(f);
@@ -141,8 +146,10 @@ bool measure_witnesses(const PointFrames& take, const std::int32_t* fragments, L
     for (Witness& w : witnesses) {
       const Index sa = slot[w.a], sb = slot[w.b], se = slot[w.e];
       if (sa < 0 || sb < 0 || se < 0) continue;
-      const double v = w.sign * difference(take, f, sa, sb, se);
-      if (v > 0.0) w.agree.add(v);
+      const Eigen::Vector3d e = take.at(f, se);
+      const double da = (take.at(f, sa) - e).norm(), db = (take.at(f, sb) - e).norm();
+      const double v = w.sign * (da - db);
+      if (v > 0.0) w.agree.add(v), w.to_a.add(da), w.to_b.add(db);
       else ++w.against;
       const std::array<std::int32_t, 3> frags{fragment(f, sa), fragment(f, sb), fragment(f, se)};
       if (w.last_frame == f - 1 && frags == w.last_fragments && (v > 0.0) != w.last_agreed) ++w.flips;
@@ -154,6 +161,7 @@ bool measure_witnesses(const PointFrames& take, const std::int32_t* fragments, L
     const auto seen = static_cast<double>(w.agree.n + w.against);
     if (w.agree.n < kMinTakeFrames || static_cast<double>(w.agree.n) < kSignShare * seen) continue;
     if (static_cast<double>(w.flips) > kMaxFlipShare * seen) continue;
+    if (w.to_a.sd() >= steady || w.to_b.sd() >= steady) continue;
     const double size = w.agree.mean(), spread = w.agree.sd();
     if (size < noise || size < kSeparation * spread || w.template_size < kMinShare * size) continue;
     w.size = size, w.spread = spread;
@@ -254,7 +262,7 @@ int exchange_witnessed_stretches(const BodyModel& body, const PointFrames& take,
   std::vector<Witness> witnesses;
   candidates(body, tolerance, pairs, witnesses);
   LabelSlots slot(take, labels, body.marker_count());
-  if (pairs.empty() || !measure_witnesses(take, fragments, slot, pairs, witnesses, noise)) return 0;
+  if (pairs.empty() || !measure_witnesses(take, fragments, slot, pairs, witnesses, noise, kSteadySpread * tolerance)) return 0;
   for (Pair& p : pairs)
     p.witnesses.erase(std::remove_if(p.witnesses.begin(), p.witnesses.end(),
                                      [&](size_t w) { return witnesses[w].size == 0.0; }),

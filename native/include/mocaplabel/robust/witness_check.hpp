@@ -23,8 +23,10 @@ namespace mocaplabel::robust {
 // an adjacent segment: D = |a - e| - |b - e| per frame as labeled. e is a
 // witness where the take shows D with the template's sign in at least a
 // third of its frames, that sign steady along the fragments (it turns over
-// in at most 1 % of the frames: not a difference that follows the pose) and
-// its size well clear of its spread and of the noise. Over each stretch where
+// in at most 1 % of the frames: not a difference that follows the pose),
+// both distances steady in those frames (spread under half the tolerance,
+// as the pair check's steady joint distances: a toe's to the shank markers
+// follow the ankle) and its size well clear of its spread and of the noise. Over each stretch where
 // a and b are labeled on the same fragments, the pair is exchanged when its
 // witnesses show D the other way round beyond doubt (the mean at least half
 // the take's size the other way, four standard errors from zero; two
