@@ -86,5 +86,29 @@ TEST(RobustFragmentOverlap, MainLabelBeatsAnotherFragmentsMinority) {
   }
 }
 
+TEST(RobustFragmentOverlap, AClaimDroppedItselfDropsNoOther) {
+  // Label 0: the elbow's trajectory (fragment 1, slot 0, frames 0-19,
+  // labeled in 0-14), the bicep's point carrying the elbow's label for a
+  // while (fragment 2, slot 1, frames 0-39, labeled 0 in 15-26) and the
+  // elbow's next trajectory (fragment 3, slot 0, frames 20-39, labeled in
+  // 27-36). Fragment 2 meets both and is stronger than the third, weaker
+  // than the first: it loses the label to the first, and so takes it off
+  // nobody; the third keeps it.
+  TwoSlots t(40);
+  std::vector<std::int32_t> frag(80, -1), labels(80, -1);
+  std::vector<float> conf(80, 1.0f);
+  for (Index f = 0; f < 40; ++f) {
+    frag[static_cast<size_t>(2 * f)] = f < 20 ? 1 : 3;
+    if (f < 15 || (f >= 27 && f < 37)) labels[static_cast<size_t>(2 * f)] = 0;
+    frag[static_cast<size_t>(2 * f + 1)] = 2;
+    if (f >= 15 && f < 27) labels[static_cast<size_t>(2 * f + 1)] = 0;
+  }
+  EXPECT_EQ(drop_coexisting_claims(t.take, frag.data(), labels.data(), conf.data()), 1);
+  for (Index f = 0; f < 40; ++f) {
+    EXPECT_EQ(labels[static_cast<size_t>(2 * f)], f < 15 || (f >= 27 && f < 37) ? 0 : -1) << f;
+    EXPECT_EQ(labels[static_cast<size_t>(2 * f + 1)], -1) << f;
+  }
+}
+
 }  // namespace
 }  // namespace mocaplabel::robust

@@ -90,18 +90,43 @@ int drop_coexisting_claims(const PointFrames& take, const std::int32_t* fragment
 
   // The weaker claim of each conflict is dropped: a fragment's main label
   // beats another's minority label (part of a swap, or an exchange for a
-  // while), else the summed confidence decides. Decided on the claims before
-  // any drop, so the order of conflicts does not matter.
+  // while), else the summed confidence decides. Per label the claims are
+  // taken strongest first, and a claim is dropped only by one that is kept:
+  // a fragment that loses the label to a stronger one (an elbow's own
+  // trajectory) does not take it off a third (the elbow's next trajectory,
+  // which it also met).
   std::vector<std::pair<std::int32_t, std::int32_t>> lost;  // (fragment, label)
-  for (const auto& [l, a, b] : conflicts) {
+  auto stronger = [&](std::int32_t l, std::int32_t a, std::int32_t b) {
     const Claims& ca = claims[static_cast<size_t>(a)];
     const Claims& cb = claims[static_cast<size_t>(b)];
     const bool main_a = ca.main(l), main_b = cb.main(l);
-    const bool a_loses = main_a != main_b ? main_b : ca.of(l) < cb.of(l);
-    lost.push_back({a_loses ? a : b, l});
+    return main_a != main_b ? main_a : ca.of(l) > cb.of(l);
+  };
+  std::vector<std::int32_t> order, kept;  // one label's claimants; those keeping it
+  for (size_t i = 0; i < conflicts.size();) {
+    const std::int32_t l = std::get<0>(conflicts[i]);
+    size_t end = i;
+    order.clear();
+    for (; end < conflicts.size() && std::get<0>(conflicts[end]) == l; ++end)
+      order.push_back(std::get<1>(conflicts[end])), order.push_back(std::get<2>(conflicts[end]));
+    std::sort(order.begin(), order.end());
+    order.erase(std::unique(order.begin(), order.end()), order.end());
+    std::sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) { return stronger(l, a, b); });
+    kept.clear();
+    for (std::int32_t g : order) {
+      // Beaten when it meets a fragment that keeps the label.
+      auto meets_kept = [&](const auto& c) {
+        const std::int32_t other = std::get<1>(c) == g ? std::get<2>(c) : std::get<2>(c) == g ? std::get<1>(c) : -1;
+        return other >= 0 && std::find(kept.begin(), kept.end(), other) != kept.end();
+      };
+      const bool beaten = std::any_of(conflicts.begin() + static_cast<long>(i),
+                                      conflicts.begin() + static_cast<long>(end), meets_kept);
+      if (beaten) lost.push_back({g, l});
+      else kept.push_back(g);
+    }
+    i = end;
   }
   std::sort(lost.begin(), lost.end());
-  lost.erase(std::unique(lost.begin(), lost.end()), lost.end());
   for (Index c = 0; c < cells; ++c) {
     if (fragments[c] < 0 || labels[c] < 0) continue;
     const std::pair<std::int32_t, std::int32_t> key{dense(fragments[c]), labels[c]};

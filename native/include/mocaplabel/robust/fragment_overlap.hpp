@@ -3,7 +3,8 @@
 // label and are seen together in a frame (each labeled with it or unlabeled
 // there), the weaker claim loses that label everywhere: a fragment's main
 // (best-supported) label beats another's minority label, else the summed
-// confidence decides. A ghost that filled a hidden marker's gap and went on
+// confidence decides, strongest claim first: a claim that lost the label
+// takes it off no other fragment. A ghost that filled a hidden marker's gap and went on
 // after the marker came back loses to the marker's own trajectory; a
 // marker's short trajectory keeps its label against a long one that carried
 // it for a while by an exchange.
