@@ -336,6 +336,11 @@ void unswap_mirrored_pairs(const BodyModel& body, const Eigen::MatrixX3d& points
 
 }  // namespace
 
+double labels_structure_cost(const BodyModel& body, const Eigen::MatrixX3d& points, const std::vector<int>& assigned,
+                             const Eigen::MatrixX3d& pred, double gate) {
+  return structure_cost(body, points, assigned, pred, gate);
+}
+
 double search_yaw(const Eigen::MatrixX3d& upright_template, const Eigen::MatrixX3d& points, const Eigen::Vector3d& up,
                   double gate, double* cost) {
   const Eigen::Vector3d centre = points.colwise().mean().transpose();

@@ -16,6 +16,7 @@
 #include "mocaplabel/robust/initialisation.hpp"
 #include "mocaplabel/robust/label_shifts.hpp"
 #include "mocaplabel/robust/rigid_fragments.hpp"
+#include "mocaplabel/robust/seed_check.hpp"
 #include "mocaplabel/robust/shape_merge.hpp"
 #include "mocaplabel/robust/subject_geometry.hpp"
 #include "mocaplabel/robust/swap_check.hpp"
@@ -154,6 +155,8 @@ void label_piece(const BodyModel& templ, const PointFrames& take, const std::int
     // sweep kept there would seed the whole second sweep with a guess.
     const Index last = seen.begin < 0 ? take.frames - 1 : seen.end - 1;
     const Index first_seen = seen.begin < 0 ? 0 : seen.begin;
+    for (Index f : {first_seen, last})
+      if (f != start.frame) drop_doubtful_seed_labels(templ, take, f, up, init_gate, labels2.data(), conf2.data());
     if (start.frame < last) sweep(tracker, last, last, start.frame + 1, second, progress, done);
     if (start.frame > first_seen) sweep(tracker, first_seen, start.frame - 1, first_seen, second, progress, done);
     // Residuals below a tenth of the length tolerance per marker are noise.

@@ -24,6 +24,11 @@ struct InitResult {
 // points: the frame's present points (n x 3); up: unit vertical of the take.
 // gate: residual (metres, at template scale) beyond which a point is not
 // taken as a marker. Returns cost 1 and nothing assigned when n < 3.
+// How well labels (per marker: row of points, or -1) fit the body, as
+// InitResult::cost: each segment's rigid fit (pred where it has too few).
+double labels_structure_cost(const BodyModel& body, const Eigen::MatrixX3d& points, const std::vector<int>& assigned,
+                             const Eigen::MatrixX3d& pred, double gate);
+
 InitResult initialise_frame(const BodyModel& body, const Eigen::MatrixX3d& points, const Eigen::Vector3d& up,
                             double gate);
 

@@ -1,0 +1,41 @@
+#include "mocaplabel/robust/seed_check.hpp"
+
+#include <vector>
+
+#include "mocaplabel/robust/frame_points.hpp"
+#include "mocaplabel/robust/initialisation.hpp"
+
+namespace mocaplabel::robust {
+
+int drop_doubtful_seed_labels(const BodyModel& templ, const PointFrames& take, Index frame, const Eigen::Vector3d& up,
+                              double gate, std::int32_t* labels, float* confidence) {
+  FramePoints fp;
+  gather_frame(take, frame, fp);
+  if (fp.size() < 3) return 0;
+  const InitResult fresh = initialise_frame(templ, fp.xyz, up, gate);
+  const int n_markers = templ.marker_count();
+  std::int32_t* row = labels + frame * take.points;
+  // Both labelings as rows of fp per marker, judged by the start's own cost
+  // (each segment's rigid fit, the fresh fit's positions where too few).
+  std::vector<int> seeded(static_cast<size_t>(n_markers), -1);
+  for (size_t r = 0; r < fp.slots.size(); ++r) {
+    const std::int32_t m = row[fp.slots[r]];
+    if (m >= 0 && m < n_markers) seeded[static_cast<size_t>(m)] = static_cast<int>(r);
+  }
+  const double cost = labels_structure_cost(templ, fp.xyz, seeded, fresh.fitted, gate * fresh.scale);
+  if (cost <= fresh.cost) return 0;
+  std::vector<int> fresh_label(fp.slots.size(), -1);
+  for (size_t m = 0; m < fresh.point_of_marker.size(); ++m)
+    if (fresh.point_of_marker[m] >= 0) fresh_label[static_cast<size_t>(fresh.point_of_marker[m])] = static_cast<int>(m);
+  int dropped = 0;
+  for (size_t r = 0; r < fp.slots.size(); ++r) {
+    const Index s = fp.slots[r];
+    if (row[s] < 0 || row[s] == fresh_label[r]) continue;
+    row[s] = -1;
+    confidence[frame * take.points + s] = 0.0f;
+    ++dropped;
+  }
+  return dropped;
+}
+
+}  // namespace mocaplabel::robust
