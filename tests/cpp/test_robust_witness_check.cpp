@@ -3,8 +3,8 @@
 // different distance from each. The labels of the two exchanged over a
 // stretch, or one on the other's point with its own point free, are undone
 // when the take shows the difference the template's way elsewhere; left
-// alone when the take mostly shows it the other way, or when the difference
-// turns over with the pose.
+// alone when the take mostly shows it the other way, when the difference
+// turns over along the trajectories, or when the distances follow the pose.
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -88,18 +88,23 @@ struct Labels {
   }
 };
 
+// The check on a take of the forearm with the labels and fragments of x, at
+// the labeler's length tolerance for the figure's height.
+int check(const SkeletonModel& model, const std::vector<float>& xyz, Labels& x) {
+  const BodyModel body(model);
+  const PointFrames take{xyz.data(), kFrames, kMarkers};
+  return exchange_witnessed_stretches(body, take, x.fragments.data(), x.labels.data(), 0.012 * body.height());
+}
+
 TEST(RobustWitnessCheck, WristMarkersExchangedOverAStretchAreUndoneByTheElbow) {
   const SkeletonModel model = forearm_model(Eigen::Vector3d::Zero());
-  const BodyModel body(model);
   std::mt19937 rng(7);
   const std::vector<float> xyz = random_forearm_take(model, rng);
-  const PointFrames take{xyz.data(), kFrames, kMarkers};
-  const double tolerance = 0.012 * body.height();
   Labels x({40, 60}, 40, 60);
-  EXPECT_EQ(exchange_witnessed_stretches(body, take, x.fragments.data(), x.labels.data(), tolerance), 1);
+  EXPECT_EQ(check(model, xyz, x), 1);
   EXPECT_EQ(x.labels, x.right);
   // Right labels stay as they are.
-  EXPECT_EQ(exchange_witnessed_stretches(body, take, x.fragments.data(), x.labels.data(), tolerance), 0);
+  EXPECT_EQ(check(model, xyz, x), 0);
   EXPECT_EQ(x.labels, x.right);
 }
 
@@ -109,16 +114,14 @@ TEST(RobustWitnessCheck, WristMarkersExchangedOverAStretchAreUndoneByTheElbow) {
 // the medial marker, and the elbow shows the two the other way round.
 TEST(RobustWitnessCheck, ALabelOnItsMatesPointMovesToTheFreePoint) {
   const SkeletonModel model = forearm_model(Eigen::Vector3d::Zero());
-  const BodyModel body(model);
   std::mt19937 rng(10);
   const std::vector<float> xyz = random_forearm_take(model, rng);
-  const PointFrames take{xyz.data(), kFrames, kMarkers};
   Labels x({40, 60}, 0, 0);
   for (int f = 40; f < 60; ++f) {
     x.labels[static_cast<size_t>(f * kMarkers + kLat)] = kMed;
     x.labels[static_cast<size_t>(f * kMarkers + kMed)] = -1;
   }
-  EXPECT_EQ(exchange_witnessed_stretches(body, take, x.fragments.data(), x.labels.data(), 0.012 * body.height()), 1);
+  EXPECT_EQ(check(model, xyz, x), 1);
   EXPECT_EQ(x.labels, x.right);
 }
 
@@ -127,13 +130,11 @@ TEST(RobustWitnessCheck, ALabelOnItsMatesPointMovesToTheFreePoint) {
 // template's sign is no witness (a template of another marker placement).
 TEST(RobustWitnessCheck, ATakeMostlyTheOtherWayRoundIsLeftAlone) {
   const SkeletonModel model = forearm_model(Eigen::Vector3d::Zero());
-  const BodyModel body(model);
   std::mt19937 rng(8);
   const std::vector<float> xyz = random_forearm_take(model, rng);
-  const PointFrames take{xyz.data(), kFrames, kMarkers};
   Labels x({20}, 20, kFrames);
   const std::vector<std::int32_t> before = x.labels;
-  EXPECT_EQ(exchange_witnessed_stretches(body, take, x.fragments.data(), x.labels.data(), 0.012 * body.height()), 0);
+  EXPECT_EQ(check(model, xyz, x), 0);
   EXPECT_EQ(x.labels, before);
 }
 
@@ -145,13 +146,11 @@ TEST(RobustWitnessCheck, ATakeMostlyTheOtherWayRoundIsLeftAlone) {
 // the difference also turns over along the trajectories, so it is no witness.
 TEST(RobustWitnessCheck, ADifferenceThatTurnsOverAlongTheTrajectoriesIsNoWitness) {
   const SkeletonModel model = forearm_model(Eigen::Vector3d(-0.08, 0.01, 0.0));
-  const BodyModel body(model);
   std::mt19937 rng(9);
   const std::vector<float> xyz =
       forearm_take(model, [](int f) { return std::pair{0.0, (f / 10) % 3 == 1 ? 0.4 : 0.0}; }, rng);
-  const PointFrames take{xyz.data(), kFrames, kMarkers};
   Labels x({40, 50}, 0, 0);
-  EXPECT_EQ(exchange_witnessed_stretches(body, take, x.fragments.data(), x.labels.data(), 0.012 * body.height()), 0);
+  EXPECT_EQ(check(model, xyz, x), 0);
   EXPECT_EQ(x.labels, x.right);
 }
 
@@ -163,14 +162,12 @@ TEST(RobustWitnessCheck, ADifferenceThatTurnsOverAlongTheTrajectoriesIsNoWitness
 // marker is no witness.
 TEST(RobustWitnessCheck, AMarkerWhoseDistancesFollowThePoseIsNoWitness) {
   const SkeletonModel model = forearm_model(Eigen::Vector3d(-0.08, 0.04, -0.04));
-  const BodyModel body(model);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> bend(0.0, 0.8);
   const std::vector<float> xyz =
       forearm_take(model, [&](int f) { return std::pair{(f / 10) % 3 == 1 ? 1.5 : bend(rng), 0.0}; }, rng);
-  const PointFrames take{xyz.data(), kFrames, kMarkers};
   Labels x({10, 20, 40, 50, 70, 80}, 0, 0);
-  EXPECT_EQ(exchange_witnessed_stretches(body, take, x.fragments.data(), x.labels.data(), 0.012 * body.height()), 0);
+  EXPECT_EQ(check(model, xyz, x), 0);
   EXPECT_EQ(x.labels, x.right);
 }
 

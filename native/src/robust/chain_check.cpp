@@ -4,6 +4,8 @@
 #include <array>
 #include <vector>
 
+#include "robust/tracker_constants.hpp"
+
 namespace mocaplabel::robust {
 namespace {
 
@@ -33,12 +35,8 @@ constexpr double kSumBroken = 0.25;
 // A frame whose labels miss their distances by a quarter of the tolerance
 // or less (in the mean square) counts for the labels as they are.
 constexpr double kQuiet = 0.0625;
-// The sums also count a distance across a joint that the take showed
-// steady: measured spread (subject_geometry) under half the tolerance (a
-// foot cluster's marker to the shank's; a knee's to the hip's is not).
-// At the whole tolerance the bench's rows were no better and the run's
-// worse: a joint distance that steady is rare, and one less steady misleads.
-constexpr double kSteadySpread = 0.5;
+// (The sums also count the distances across a joint that the take showed
+// steady: tracker_detail::kSteadyJointSpread.)
 
 // Markers whose labels a stretch may have moved round: the point labeled
 // m[i] is really m[i + 1] (cyclically). Two markers: an exchange.
@@ -96,7 +94,7 @@ std::vector<Group> set_rotations(const BodyModel& body) {
 int exchange_stretches(const std::vector<Group>& pairs, const BodyModel& body, const PointFrames& take,
                        const std::int32_t* fragments, std::int32_t* labels, double tolerance, double slack,
                        const BodyModel* measured = nullptr) {
-  const double steady_spread = kSteadySpread * tolerance;
+  const double steady_spread = tracker_detail::kSteadyJointSpread * tolerance;
   if (pairs.empty()) return 0;
   const auto& neighbours = body.neighbours();
   auto tol = [&](const Neighbour& n) {
@@ -117,7 +115,7 @@ int exchange_stretches(const std::vector<Group>& pairs, const BodyModel& body, c
   // of one tolerance would add); `steady`: the same for the sums, to the
   // neighbours on the marker's own segment (the template's lengths at the
   // subject's size) and across a joint only where the take showed the
-  // distance steady (kSteadySpread, its measured length): distances across
+  // distance steady (kSteadyJointSpread, its measured length): distances across
   // a joint follow the pose, and summed over a stretch they would outweigh
   // the rigid ones (the measured lengths for every distance were tried:
   // more exchanged wrongly).

@@ -11,6 +11,13 @@ namespace mocaplabel::robust::tracker_detail {
 // residual to this share (far below what noise could do).
 constexpr double kExchangeRatio = 0.15;
 
+// A distance across a joint is steady where the take shows it spread under
+// this share of the length tolerance (a foot cluster's marker to the
+// shank's, an elbow marker to the wrist markers; a knee's to the hip's is
+// not). The stretch checks count only such joint distances: at the whole
+// tolerance the bench's rows were no better and the run's worse.
+constexpr double kSteadyJointSpread = 0.5;
+
 // How long a hidden marker's own track still says where it will reappear.
 constexpr Index kRecentFrames = 10;
 

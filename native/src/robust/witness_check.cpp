@@ -5,6 +5,8 @@
 #include <cmath>
 #include <vector>
 
+#include "robust/tracker_constants.hpp"
+
 namespace mocaplabel::robust {
 namespace {
 
@@ -16,10 +18,8 @@ constexpr Index kMinTakeFrames = 20;
 // Its sign may turn over along the fragments in at most this share of the
 // frames (noise near zero): more is a difference that follows the pose.
 constexpr double kMaxFlipShare = 0.01;
-// Both its distances steady across the joint: spread under half the
-// length tolerance, as the pair check's steady joint distances (an elbow
-// marker to the wrist markers; a toe to the shank markers follows the ankle).
-constexpr double kSteadySpread = 0.5;
+// Both its distances steady across the joint (kSteadyJointSpread, as the
+// pair check's: a toe's distances to the shank markers follow the ankle).
 // Its size (mean of the frames with its sign) at least this many times
 // their spread: the two signs are told apart frame by frame.
 constexpr double kSeparation = 2.0;
@@ -262,7 +262,8 @@ int exchange_witnessed_stretches(const BodyModel& body, const PointFrames& take,
   std::vector<Witness> witnesses;
   candidates(body, tolerance, pairs, witnesses);
   LabelSlots slot(take, labels, body.marker_count());
-  if (pairs.empty() || !measure_witnesses(take, fragments, slot, pairs, witnesses, noise, kSteadySpread * tolerance)) return 0;
+  const double steady = tracker_detail::kSteadyJointSpread * tolerance;
+  if (pairs.empty() || !measure_witnesses(take, fragments, slot, pairs, witnesses, noise, steady)) return 0;
   for (Pair& p : pairs)
     p.witnesses.erase(std::remove_if(p.witnesses.begin(), p.witnesses.end(),
                                      [&](size_t w) { return witnesses[w].size == 0.0; }),
