@@ -142,21 +142,6 @@ void Tracker::stage_predicted(Index t, int dir) {
     here_ = point_fragment_;
     std::sort(here_.begin(), here_.end());
   }
-  // Only points within the gate can match, so each marker tries the points
-  // whose x is within its gate of the prediction's, and the point that
-  // continues its fragment (its gate is wider).
-  by_x_.clear();
-  for (Index i = 0; i < frame_.size(); ++i) by_x_.push_back({frame_.xyz(i, 0), static_cast<int>(i)});
-  std::sort(by_x_.begin(), by_x_.end());
-  // (-2: several points continue it, a fragment id given twice in a frame:
-  // that marker tries every point.)
-  linked_point_.assign(static_cast<size_t>(n_markers), -1);
-  for (Index i = 0; i < frame_.size(); ++i) {
-    const int m = point_link_[static_cast<size_t>(i)];
-    if (m < 0) continue;
-    int& l = linked_point_[static_cast<size_t>(m)];
-    l = l == -1 ? static_cast<int>(i) : -2;
-  }
   for (int m : rows) {
     const auto& s = state_[m];
     const double gate = track_own_gate(s);
@@ -164,19 +149,7 @@ void Tracker::stage_predicted(Index t, int dir) {
     // The marker's trajectory ended: it is more likely hidden than moved
     // onto another trajectory's point, so that costs four times more.
     const bool ended = fragments_ && s.fragment >= 0 && !std::binary_search(here_.begin(), here_.end(), s.fragment);
-    near_.clear();
-    const int linked = linked_point_[static_cast<size_t>(m)];
-    if (linked == -2) {
-      for (Index i = 0; i < frame_.size(); ++i) near_.push_back(static_cast<int>(i));
-    } else {
-      const double x = predicted_[m].x();
-      for (auto it = std::lower_bound(by_x_.begin(), by_x_.end(), std::make_pair(x - gate, -1));
-           it != by_x_.end() && it->first <= x + gate; ++it)
-        near_.push_back(it->second);
-      if (linked >= 0 && std::find(near_.begin(), near_.end(), linked) == near_.end()) near_.push_back(linked);
-      std::sort(near_.begin(), near_.end());  // in point order, as a full scan adds them
-    }
-    for (int i : near_) {
+    for (Index i = 0; i < frame_.size(); ++i) {
       double d2 = (frame_.xyz.row(i).transpose() - predicted_[m]).squaredNorm() / g2;
       // A point continuing the fragment this marker had is likely the same
       // marker: its gate is doubled and its cost then quartered.

@@ -132,11 +132,6 @@ class Tracker {
   std::vector<int> comp_of_root_;
   std::vector<std::vector<int>> comp_edges_;
   std::vector<std::int32_t> here_;  // fragments present this frame, sorted
-  // Scratch of the predicted stage: the frame's points by x, each marker's
-  // linked point (-1: none) and the points one marker is tried against.
-  std::vector<std::pair<double, int>> by_x_;
-  std::vector<int> linked_point_;
-  std::vector<int> near_;
   int reinits_ = 0;
   Index t_ = 0;  // frame being labeled
   bool check_exchanges_ = false;
