@@ -17,6 +17,7 @@
 #include "mocaplabel/robust/body_model.hpp"
 #include "mocaplabel/robust/witness_check.hpp"
 #include "mocaplabel/skeleton/skeleton_model.hpp"
+#include "test_robust_figure.hpp"
 
 namespace mocaplabel::robust {
 namespace {
@@ -169,6 +170,36 @@ TEST(RobustWitnessCheck, AMarkerWhoseDistancesFollowThePoseIsNoWitness) {
   Labels x({10, 20, 40, 50, 70, 80}, 0, 0);
   EXPECT_EQ(check(model, xyz, x), 0);
   EXPECT_EQ(x.labels, x.right);
+}
+
+// The stick figure turned and moved at random, every frame rigid: its left
+// arm's two markers exchanged over the whole take (as a start from a
+// template of another build can leave them) are undone, as the torso's three
+// markers are each nearer one of the two by 10-25 cm in every frame; right
+// labels stay.
+TEST(RobustWitnessCheck, APairExchangedOverTheWholeTakeIsUndoneByItsWitnesses) {
+  const SkeletonModel model = robust_test::figure();
+  const BodyModel body(model);
+  const int markers = model.marker_count(), frames = 60, al1 = 15, al2 = 16;
+  std::mt19937 rng(12);
+  std::vector<float> xyz;
+  for (int f = 0; f < frames; ++f) {
+    const Eigen::MatrixX3d x = robust_test::random_rigid_pose(model.rest(), rng, 0.001, 2.0);
+    for (Eigen::Index r = 0; r < x.rows(); ++r)
+      for (int c = 0; c < 3; ++c) xyz.push_back(static_cast<float>(x(r, c)));
+  }
+  const PointFrames take{xyz.data(), frames, markers};
+  std::vector<std::int32_t> right, fragments;
+  for (int f = 0; f < frames; ++f)
+    for (int m = 0; m < markers; ++m) right.push_back(m), fragments.push_back(m);
+  std::vector<std::int32_t> labels = right;
+  for (int f = 0; f < frames; ++f)
+    std::swap(labels[static_cast<size_t>(f * markers + al1)], labels[static_cast<size_t>(f * markers + al2)]);
+  const double tolerance = 0.012 * body.height();
+  EXPECT_EQ(exchange_witnessed_stretches(body, take, fragments.data(), labels.data(), tolerance), 1);
+  EXPECT_EQ(labels, right);
+  EXPECT_EQ(exchange_witnessed_stretches(body, take, fragments.data(), labels.data(), tolerance), 0);
+  EXPECT_EQ(labels, right);
 }
 
 }  // namespace

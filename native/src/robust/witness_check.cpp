@@ -33,6 +33,10 @@ constexpr double kStandardErrors = 4.0;
 // Differences under this share of the length tolerance are noise (as the
 // shape merge's residuals).
 constexpr double kNoise = 0.1;
+// A whole take is judged by witnesses seen in this many frames at least,
+// this share of them the other way round.
+constexpr Index kMinWholeTake = 50;
+constexpr double kWholeShare = 0.95;
 
 struct Moments {
   Index n = 0;
@@ -49,6 +53,7 @@ struct Witness {
   double sign = 1.0, template_size = 0.0;  // of D in the template
   Moments agree;  // the take's frames where D has the template's sign
   Index against = 0;
+  Moments opposed;  // -D (times the sign) in the other frames
   Moments to_a, to_b;  // |a - e| and |b - e| over the agreeing frames
   // Sign changes from one frame to the next with all three labels on the
   // same fragments: the pose turning D over (a knee flexing), not labels.
@@ -81,14 +86,15 @@ bool told_apart_by_own(const FitSet& set, int i, int j, double tolerance) {
 
 // Every pair its segment cannot tell apart, with every marker of the
 // adjacent segments as a candidate witness.
-void candidates(const BodyModel& body, double tolerance, std::vector<Pair>& pairs, std::vector<Witness>& witnesses) {
+void candidates(const BodyModel& body, double tolerance, std::vector<Pair>& pairs, std::vector<Witness>& witnesses,
+                bool every_pair = false) {
   const auto& sets = body.fit_sets();
   const Eigen::MatrixX3d& rest = body.rest();
   for (size_t k = 0; k < sets.size(); ++k) {
     const FitSet& set = sets[k];
     for (int i = 0; i < set.own; ++i)
       for (int j = i + 1; j < set.own; ++j) {
-        if (told_apart_by_own(set, i, j, tolerance)) continue;
+        if (!every_pair && told_apart_by_own(set, i, j, tolerance)) continue;
         Pair p;
         p.set = static_cast<int>(k);
         p.a = set.markers[static_cast<size_t>(i)], p.b = set.markers[static_cast<size_t>(j)];
@@ -150,7 +156,7 @@ bool measure_witnesses(const PointFrames& take, const std::int32_t* fragments, L
       const double da = (take.at(f, sa) - e).norm(), db = (take.at(f, sb) - e).norm();
       const double v = w.sign * (da - db);
       if (v > 0.0) w.agree.add(v), w.to_a.add(da), w.to_b.add(db);
-      else ++w.against;
+      else ++w.against, w.opposed.add(-v);
       const std::array<std::int32_t, 3> frags{fragment(f, sa), fragment(f, sb), fragment(f, se)};
       if (w.last_frame == f - 1 && frags == w.last_fragments && (v > 0.0) != w.last_agreed) ++w.flips;
       w.last_frame = f, w.last_fragments = frags, w.last_agreed = v > 0.0;
@@ -253,6 +259,50 @@ void exchange(const Pair& p, Index begin, Index end, const PointFrames& take, st
   }
 }
 
+// A whole take the other way round: where the template is another
+// subject's, noise or a ghost can tip the start to a pair's exchange that no
+// stretch shows (every frame agrees with every other). Witnesses that need
+// no steady distance then still tell, when the difference is large: the
+// thigh markers are nearer a shank's upper marker than its front one by
+// centimetres in any pose. The pair is exchanged over the take when two
+// witnesses or more show it the other way round in nearly every frame, by
+// a tolerance or more (and the template's difference is that large too),
+// and none shows it as labeled so; one pair per segment, the best shown,
+// and none where two pairs of a segment are shown alike.
+int exchange_whole_takes(const std::vector<Pair>& pairs, const std::vector<Witness>& witnesses, const BodyModel& body,
+                         const PointFrames& take, std::int32_t* labels, double tolerance) {
+  struct Shown {
+    int against = 0;
+    bool for_labels = false;
+  };
+  auto shown = [&](const Pair& p) {
+    Shown out;
+    for (size_t wi : p.witnesses) {
+      const Witness& w = witnesses[wi];
+      const auto seen = static_cast<double>(w.agree.n + w.against);
+      if (seen < static_cast<double>(kMinWholeTake) || w.template_size < tolerance) continue;
+      if (static_cast<double>(w.against) >= kWholeShare * seen && w.opposed.mean() >= tolerance) ++out.against;
+      if (static_cast<double>(w.agree.n) >= kWholeShare * seen && w.agree.mean() >= tolerance) out.for_labels = true;
+    }
+    return out;
+  };
+  int exchanged = 0;
+  for (size_t k = 0; k < body.fit_sets().size(); ++k) {
+    int best = -1, best_against = 1, ties = 0;
+    for (size_t i = 0; i < pairs.size(); ++i) {
+      if (pairs[i].set != static_cast<int>(k)) continue;
+      const Shown sh = shown(pairs[i]);
+      if (sh.for_labels || sh.against < 2) continue;
+      if (sh.against > best_against) best = static_cast<int>(i), best_against = sh.against, ties = 0;
+      else if (sh.against == best_against) ++ties;
+    }
+    if (best < 0 || ties > 0) continue;
+    exchange(pairs[static_cast<size_t>(best)], 0, take.frames, take, labels);
+    ++exchanged;
+  }
+  return exchanged;
+}
+
 }  // namespace
 
 int exchange_witnessed_stretches(const BodyModel& body, const PointFrames& take, const std::int32_t* fragments,
@@ -263,7 +313,20 @@ int exchange_witnessed_stretches(const BodyModel& body, const PointFrames& take,
   candidates(body, tolerance, pairs, witnesses);
   LabelSlots slot(take, labels, body.marker_count());
   const double steady = tracker_detail::kSteadyJointSpread * tolerance;
-  if (pairs.empty() || !measure_witnesses(take, fragments, slot, pairs, witnesses, noise, steady)) return 0;
+  int whole = 0;
+  {
+    // Whole takes first, over every pair of a segment (a template of
+    // another build can tell a pair apart by lengths that mislead), then the
+    // stretches on the labels as they are after.
+    std::vector<Pair> every;
+    std::vector<Witness> every_witness;
+    candidates(body, tolerance, every, every_witness, true);
+    if (!every.empty()) {
+      measure_witnesses(take, fragments, slot, every, every_witness, noise, steady);
+      whole = exchange_whole_takes(every, every_witness, body, take, labels, tolerance);
+    }
+  }
+  if (pairs.empty() || !measure_witnesses(take, fragments, slot, pairs, witnesses, noise, steady)) return whole;
   for (Pair& p : pairs)
     p.witnesses.erase(std::remove_if(p.witnesses.begin(), p.witnesses.end(),
                                      [&](size_t w) { return witnesses[w].size == 0.0; }),
@@ -333,7 +396,7 @@ int exchange_witnessed_stretches(const BodyModel& body, const PointFrames& take,
     if (c.lone < 0) exchange(pairs[c.pair], c.begin, c.end, take, labels);
     else shift(pairs[c.pair], c, take, fragments, labels);
   }
-  return static_cast<int>(taken.size());
+  return whole + static_cast<int>(taken.size());
 }
 
 }  // namespace mocaplabel::robust

@@ -26,15 +26,25 @@ namespace mocaplabel::robust {
 // in at most 1 % of the frames: not a difference that follows the pose),
 // both distances steady in those frames (spread under half the tolerance,
 // as the pair check's steady joint distances: a toe's to the shank markers
-// follow the ankle) and its size well clear of its spread and of the noise. Over each stretch where
-// a and b are labeled on the same fragments, the pair is exchanged when its
-// witnesses show D the other way round beyond doubt (the mean at least half
-// the take's size the other way, four standard errors from zero; two
-// witnesses where the pair has two) and none shows it as labeled.
+// follow the ankle) and its size well clear of its spread and of the noise.
+// Over each stretch where a and b are labeled on the same fragments (or one
+// of them is, and the one unlabeled point at the pair's distance stands in
+// for the other), the pair is exchanged (or the label moved to that point)
+// when its witnesses show D the other way round beyond doubt (the mean at
+// least half the take's size the other way, four standard errors from zero;
+// two witnesses where the pair has two) and none shows it as labeled; one
+// decision per segment and frame, the best shown.
+// Before the stretches, whole takes: any two own markers of a segment are
+// exchanged over the take when two witnesses or more (no steadiness asked)
+// show D the other way round in 95 % of its frames or more, by a tolerance
+// or more (the template's difference that large too), and none shows it as
+// labeled so; one pair per segment (none where two are shown alike): a
+// template of another subject can start a pair exchanged that no stretch
+// shows (the shank's upper and front markers, with 2 mm of noise).
 // fragments: (frames x points) trajectory ids, -1 = none; may be null.
 // labels: (frames x points), updated in place. tolerance: the length
 // tolerance (metres, at the template's size). Returns how many stretches
-// were exchanged.
+// and takes were exchanged.
 int exchange_witnessed_stretches(const BodyModel& body, const PointFrames& take, const std::int32_t* fragments,
                                  std::int32_t* labels, double tolerance);
 
