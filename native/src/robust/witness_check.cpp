@@ -66,6 +66,7 @@ struct Witness {
 
 struct Pair {
   int set = -1, a = -1, b = -1;
+  bool told_apart = false;  // by the segment's other markers: whole takes only
   std::vector<size_t> witnesses;
   Moments length;  // |a - b| in the take as labeled
   // The open stretch: its first frame (-1 = none), the fragments of a's and
@@ -84,19 +85,18 @@ bool told_apart_by_own(const FitSet& set, int i, int j, double tolerance) {
   return false;
 }
 
-// Every pair its segment cannot tell apart, with every marker of the
-// adjacent segments as a candidate witness.
-void candidates(const BodyModel& body, double tolerance, std::vector<Pair>& pairs, std::vector<Witness>& witnesses,
-                bool every_pair = false) {
+// Every two own markers of each segment, with every marker of the adjacent
+// segments as a candidate witness.
+void candidates(const BodyModel& body, double tolerance, std::vector<Pair>& pairs, std::vector<Witness>& witnesses) {
   const auto& sets = body.fit_sets();
   const Eigen::MatrixX3d& rest = body.rest();
   for (size_t k = 0; k < sets.size(); ++k) {
     const FitSet& set = sets[k];
     for (int i = 0; i < set.own; ++i)
       for (int j = i + 1; j < set.own; ++j) {
-        if (!every_pair && told_apart_by_own(set, i, j, tolerance)) continue;
         Pair p;
         p.set = static_cast<int>(k);
+        p.told_apart = told_apart_by_own(set, i, j, tolerance);
         p.a = set.markers[static_cast<size_t>(i)], p.b = set.markers[static_cast<size_t>(j)];
         for (size_t q : body.adjacent_sets(k))
           for (int r = 0; r < sets[q].own; ++r) {
@@ -308,25 +308,28 @@ int exchange_whole_takes(const std::vector<Pair>& pairs, const std::vector<Witne
 int exchange_witnessed_stretches(const BodyModel& body, const PointFrames& take, const std::int32_t* fragments,
                                  std::int32_t* labels, double tolerance) {
   const double noise = kNoise * tolerance;
+  const double steady = tracker_detail::kSteadyJointSpread * tolerance;
   std::vector<Pair> pairs;
   std::vector<Witness> witnesses;
   candidates(body, tolerance, pairs, witnesses);
+  if (pairs.empty()) return 0;
   LabelSlots slot(take, labels, body.marker_count());
-  const double steady = tracker_detail::kSteadyJointSpread * tolerance;
-  int whole = 0;
-  {
-    // Whole takes first, over every pair of a segment (a template of
-    // another build can tell a pair apart by lengths that mislead), then the
-    // stretches on the labels as they are after.
-    std::vector<Pair> every;
-    std::vector<Witness> every_witness;
-    candidates(body, tolerance, every, every_witness, true);
-    if (!every.empty()) {
-      measure_witnesses(take, fragments, slot, every, every_witness, noise, steady);
-      whole = exchange_whole_takes(every, every_witness, body, take, labels, tolerance);
-    }
+  bool any = measure_witnesses(take, fragments, slot, pairs, witnesses, noise, steady);
+  // Whole takes first, over every pair of a segment (a template of another
+  // build can tell a pair apart by lengths that mislead), then the
+  // stretches, measured again on the labels as they are after if any changed.
+  const int whole = exchange_whole_takes(pairs, witnesses, body, take, labels, tolerance);
+  if (whole > 0) {
+    pairs.clear();
+    witnesses.clear();
+    candidates(body, tolerance, pairs, witnesses);
+    any = measure_witnesses(take, fragments, slot, pairs, witnesses, noise, steady);
   }
-  if (pairs.empty() || !measure_witnesses(take, fragments, slot, pairs, witnesses, noise, steady)) return whole;
+  if (!any) return whole;
+  // The stretches: only pairs the segment's other markers do not tell apart
+  // (the rest are the pair check's).
+  for (Pair& p : pairs)
+    if (p.told_apart) p.witnesses.clear();
   for (Pair& p : pairs)
     p.witnesses.erase(std::remove_if(p.witnesses.begin(), p.witnesses.end(),
                                      [&](size_t w) { return witnesses[w].size == 0.0; }),
