@@ -4,6 +4,8 @@
 #include <cctype>
 #include <map>
 
+#include "io/text_encoding.hpp"
+
 namespace mocaplabel::io {
 
 std::string upper(std::string s) {
@@ -34,7 +36,7 @@ C3dParameters::C3dParameters(const C3dBytes& bytes, std::size_t start) : bytes_(
     const int id = bytes.i8(pos + 1);
     if (name_length == 0 || id == 0) break;  // the terminating entry
     bytes.need(pos + 2, static_cast<std::size_t>(name_length) + 2, "a parameter entry");
-    std::string name = upper(trim(std::string(reinterpret_cast<const char*>(bytes.at(pos + 2)), name_length)));
+    std::string name = upper(trim(utf8_text({reinterpret_cast<const char*>(bytes.at(pos + 2)), static_cast<std::size_t>(name_length)})));
     const std::size_t offset_at = pos + 2 + static_cast<std::size_t>(name_length);
     const std::uint16_t next = bytes.u16(offset_at);
     const std::size_t body = offset_at + 2;
@@ -103,13 +105,13 @@ std::vector<std::string> C3dParameters::strings(const std::string& group, const 
   if (!p || p->type != -1) return out;
   const auto* chars = reinterpret_cast<const char*>(bytes_.at(p->offset));
   if (p->dims.empty()) {
-    out.push_back(trim(std::string(chars, 1)));
+    out.push_back(trim(utf8_text({chars, 1})));
     return out;
   }
   const std::size_t length = static_cast<std::size_t>(p->dims[0]);
   if (length == 0) return out;
   const std::size_t n = p->elements / length;
-  for (std::size_t i = 0; i < n; ++i) out.push_back(trim(std::string(chars + i * length, length)));
+  for (std::size_t i = 0; i < n; ++i) out.push_back(trim(utf8_text({chars + i * length, length})));
   return out;
 }
 

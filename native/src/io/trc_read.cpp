@@ -9,6 +9,7 @@
 
 #include "io/c3d_parameters.hpp"
 #include "io/file_bytes.hpp"
+#include "io/text_encoding.hpp"
 #include "io/text_numbers.hpp"
 #include "mocaplabel/core/errors.hpp"
 #include "mocaplabel/io/trc.hpp"
@@ -88,7 +89,7 @@ Capture read_trc_bytes(const char* data, std::size_t size, const std::string& na
   double unit = metres_per_unit(c.units);
   if (unit == 0.0) fail("unknown Units '" + c.units + "' (expected mm, cm or m)");
   for (Index m = 0; m < c.columns; ++m) {
-    std::string label = trim(std::string(names[static_cast<std::size_t>(2 + 3 * m)]));
+    std::string label = trim(utf8_text(names[static_cast<std::size_t>(2 + 3 * m)]));
     c.labels.push_back(label.empty() ? "M" + std::to_string(m + 1) : label);
   }
 
