@@ -32,26 +32,28 @@ target_link_libraries(mocaplabel_core PUBLIC Eigen3::Eigen PRIVATE OpenEXR::Open
 target_compile_options(mocaplabel_core PRIVATE ${MOCAPLABEL_WARNINGS})
 
 if(MOCAPLABEL_BUILD_PYTHON)
-  # The module must load in Debian's Blender, which runs the system interpreter.
-  if(NOT Python3_EXECUTABLE)
-    set(Python3_EXECUTABLE /usr/bin/python3)
-  endif()
-  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+  # The interpreter comes from the build: scikit-build-core names it (pip install .), a plain
+  # CMake run takes -DPython_EXECUTABLE=... and -Dpybind11_DIR=$(python -m pybind11 --cmakedir).
+  find_package(Python 3.10 REQUIRED COMPONENTS Interpreter Development.Module)
   set(PYBIND11_FINDPYTHON ON)
   find_package(pybind11 CONFIG REQUIRED)
-  set(MOCAPLABEL_PYTHON_DIR ${PROJECT_BINARY_DIR}/python/mocaplabel)
   file(GLOB MOCAPLABEL_BINDING_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/native/python/bindings/*.cpp)
   pybind11_add_module(_core ${MOCAPLABEL_BINDING_SOURCES})
   target_link_libraries(_core PRIVATE mocaplabel_core)
   target_compile_options(_core PRIVATE ${MOCAPLABEL_WARNINGS})
   target_compile_definitions(_core PRIVATE MOCAPLABEL_VERSION="${PROJECT_VERSION}")
-  set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${MOCAPLABEL_PYTHON_DIR})
-  # The pure-Python part of the package sits next to the compiled module, so
-  # PYTHONPATH=build/python imports exactly what the add-on will ship.
-  add_custom_target(mocaplabel_python_package ALL
-    COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/native/python/mocaplabel ${MOCAPLABEL_PYTHON_DIR}
-    COMMENT "Copying the mocaplabel Python package")
-  add_dependencies(_core mocaplabel_python_package)
+  # The wheel's package folder is native/python/mocaplabel (pyproject.toml); the module joins it.
+  install(TARGETS _core LIBRARY DESTINATION mocaplabel)
+  if(NOT SKBUILD)
+    # Outside pip, the package is assembled in the build folder, so that
+    # PYTHONPATH=<build>/python imports what the wheel would hold.
+    set(MOCAPLABEL_PYTHON_DIR ${PROJECT_BINARY_DIR}/python/mocaplabel)
+    set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${MOCAPLABEL_PYTHON_DIR})
+    add_custom_target(mocaplabel_python_package ALL
+      COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/native/python/mocaplabel ${MOCAPLABEL_PYTHON_DIR}
+      COMMENT "Copying the mocaplabel Python package")
+    add_dependencies(_core mocaplabel_python_package)
+  endif()
 endif()
 
 if(MOCAPLABEL_BUILD_TESTS)

@@ -1,14 +1,23 @@
-# Two commands set everything up on a fresh Debian 12 machine:
+# Two commands set everything up on a fresh Debian 12 or 13 machine:
 #   make demo   builds and labels the embedded synthetic sample
-#   make test   builds and runs every test (C++, Python, headless Blender)
-BUILD ?= build
-PYTHON ?= /usr/bin/python3
+#   make test   builds and runs every test (C++, Python, headless Blender on every Blender here)
+# The project itself is a pip-installable package (pyproject.toml); `make build` installs it
+# into .venv (Python 3.11): .venv/bin/mocaplabel is the command line.
+SYSTEM_PYTHON := /usr/bin/python3
+PYTHON := .venv/bin/python
+NATIVE_BUILD := build/native
 JOBS ?= 2
-# Everything the build, the tests and the benchmarks use, from Debian's packages.
-APT_PACKAGES := cmake g++ make libeigen3-dev pybind11-dev libopenexr-dev libgtest-dev \
-                python3-dev python3-numpy python3-pytest blender clang libclang-rt-14-dev
+export CMAKE_BUILD_PARALLEL_LEVEL := $(JOBS)
+DEBIAN := $(shell cut -d. -f1 /etc/debian_version 2>/dev/null)
+# libFuzzer's runtime is versioned with Debian's default clang: 14 on Debian 12, 19 on 13.
+CLANG_RT := libclang-rt-$(if $(filter 12,$(DEBIAN)),14,19)-dev
+# What the build, the tests and the benchmarks need from Debian: the C++ toolchain and
+# libraries, the system Python Debian's Blender runs (with numpy and pytest), Blender,
+# clang for the fuzzers, and the X and GL client libraries bpy loads even headless.
+APT_PACKAGES := cmake g++ make libeigen3-dev libopenexr-dev libgtest-dev \
+                python3-dev python3-venv python3-numpy python3-pytest blender clang $(CLANG_RT) \
+                libx11-6 libxi6 libxrender1 libxxf86vm1 libxfixes3 libxkbcommon0 libsm6 libgl1
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
-export PYTHONPATH := $(CURDIR)/$(BUILD)/python
 
 .PHONY: all deps build test test-cpp test-python test-blender demo bench bench-blender fixtures fuzz clean
 
@@ -23,39 +32,40 @@ deps:
 	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -q --no-install-recommends $$missing; \
 	fi
 
+# .venv with the project and its test extras (tools/python_envs.py); the C++ tests in build/native.
 build: deps
-	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=$(PYTHON)
-	cmake --build $(BUILD) -j $(JOBS)
+	$(SYSTEM_PYTHON) tools/python_envs.py build
 
-# The installable add-on zip in dist/ (see build_addon.py).
+# The installable add-on zips in dist/, one per Python a Blender runs (see build_addon.py).
 .PHONY: addon
 addon: build
-	$(PYTHON) build_addon.py --no-build --build-dir $(BUILD)
+	$(PYTHON) build_addon.py
 
 test: build test-cpp test-python test-blender
 
 test-cpp:
-	cd $(BUILD) && ctest --output-on-failure --no-tests=error -j $(JOBS)
+	cd $(NATIVE_BUILD) && ctest --output-on-failure --no-tests=error -j $(JOBS)
 
 test-python:
 	$(PYTHON) -m pytest -q tests/python
 
+# Debian's blender and the bpy releases of tests/blender/blenders.py, one line each.
 test-blender:
-	$(PYTHON) tests/blender/run_blender_tests.py $(BUILD)
+	$(PYTHON) tests/blender/run_blender_tests.py
 
 demo: build
 	$(PYTHON) -m mocaplabel demo
-	$(PYTHON) tools/addon_demo.py $(BUILD)
+	$(PYTHON) tools/addon_demo.py
 
 bench: build
 	$(PYTHON) bench/speed.py
 
 # Regenerates blend_fixtures/*.blend from blend_fixtures/make_fixtures.py (commit the result).
 fixtures: build
-	$(PYTHON) tests/blender/run_blender_script.py $(BUILD) blend_fixtures/make_fixtures.py
+	$(PYTHON) tests/blender/run_blender_script.py blend_fixtures/make_fixtures.py
 
 bench-blender: build
-	$(PYTHON) tests/blender/run_blender_script.py $(BUILD) bench/blender_io.py
+	$(PYTHON) tests/blender/run_blender_script.py bench/blender_io.py
 
 # libFuzzer runs of the file readers (clang, ASan, UBSan), FUZZ_SECONDS each,
 # starting from the seed corpus the project's own writers made.
@@ -72,4 +82,4 @@ fuzz: deps
 	done
 
 clean:
-	rm -rf $(BUILD) $(FUZZ_BUILD) dist
+	rm -rf build $(FUZZ_BUILD) dist .venv

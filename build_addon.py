@@ -1,12 +1,16 @@
-"""Builds the installable add-on zip.
+"""Builds the installable add-on zip for one Python version.
 
-    /usr/bin/python3 build_addon.py [--build-dir build] [--dist dist] [--no-build]
+    python3 build_addon.py [--python 3.11]... [--dist dist] [--no-build]
 
-Runs the CMake build, stages addon/mocap_labeler with the built `mocaplabel`
-package (compiled module included) inside it, writes bl_info's version (Blender
-3.x-4.1), blender_manifest.toml (4.2+ extensions) and build_info.json (the
-Python and platform the compiled module needs, checked by the add-on at load),
-and zips it as dist/mocap_labeler-<version>-<platform>-<python tag>.zip with the
+Blender loads the compiled module only when it was built for Blender's own
+Python: 3.11 for Blender 4.2-5.0 and Debian 12's 3.4, 3.13 for Blender 5.1+
+and Debian 13's. This builds the project for that version (in .venv, or in
+build/venv-cpXY; see tools/python_envs.py), stages addon/mocap_labeler with the
+installed `mocaplabel` package (compiled module included) inside it, writes
+bl_info's version (Blender 3.x-4.1), blender_manifest.toml (4.2+ extensions)
+and build_info.json (the Python and platform the compiled module needs,
+checked by the add-on at load), and zips it as
+dist/mocap_labeler-<version>-<platform>-<python tag>.zip with the
 mocap_labeler/ folder at the top.
 """
 
@@ -18,14 +22,16 @@ import json
 import pathlib
 import re
 import shutil
-import subprocess
 import sys
 import zipfile
 
 ROOT = pathlib.Path(__file__).resolve().parent
+sys.path.insert(0, str(ROOT / "tools"))
+import python_envs  # noqa: E402
+
 ADDON_SOURCE = ROOT / "addon" / "mocap_labeler"
 ADDON_ID = "mocap_labeler"
-PYTHON = "/usr/bin/python3"  # the interpreter Debian's Blender runs; the module must match it
+BLENDER_PYTHONS = ("3.11", "3.13")  # Blender 4.2-5.0 and Debian 12's 3.4; Blender 5.1+ and Debian 13's 4.x
 
 
 def load_build_check():
@@ -42,12 +48,6 @@ def project_version() -> str:
     if not match:
         raise SystemExit("CMakeLists.txt does not state the project VERSION")
     return match.group(1)
-
-
-def cmake_build(build_dir: pathlib.Path, jobs: int) -> None:
-    subprocess.run(["cmake", "-S", str(ROOT), "-B", str(build_dir), "-DCMAKE_BUILD_TYPE=Release",
-                    f"-DPython3_EXECUTABLE={PYTHON}"], check=True)
-    subprocess.run(["cmake", "--build", str(build_dir), "-j", str(jobs)], check=True)
 
 
 def module_python(package: pathlib.Path) -> tuple[str, str, str]:
@@ -96,11 +96,9 @@ def set_bl_info_version(init_py: pathlib.Path, version: str) -> None:
     init_py.write_text(text, encoding="utf-8")
 
 
-def stage(build_dir: pathlib.Path, stage_dir: pathlib.Path) -> tuple[pathlib.Path, dict]:
-    """The add-on folder as it is installed; returns it and its build info."""
-    package = build_dir / "python" / "mocaplabel"
-    if not package.is_dir():
-        raise SystemExit(f"{package} is missing: the build did not produce the Python package")
+def stage(package: pathlib.Path, stage_dir: pathlib.Path) -> tuple[pathlib.Path, dict]:
+    """The add-on folder as it is installed, around the built `mocaplabel`
+    package folder; returns it and its build info."""
     target = stage_dir / ADDON_ID
     if target.exists():
         shutil.rmtree(target)
@@ -130,10 +128,11 @@ def zip_folder(folder: pathlib.Path, zip_path: pathlib.Path) -> None:
     tmp.replace(zip_path)
 
 
-def build_zip(build_dir: pathlib.Path, dist: pathlib.Path, run_build: bool = True, jobs: int = 2) -> pathlib.Path:
-    if run_build:
-        cmake_build(build_dir, jobs)
-    folder, info = stage(build_dir, build_dir / "addon_stage")
+def build_zip(python_version: str, dist: pathlib.Path, run_build: bool = True) -> pathlib.Path:
+    """The add-on zip for Blenders running Python `python_version` ('3.11')."""
+    python = python_envs.project_env(python_version, build=run_build)
+    tag = f"cp{python_version.replace('.', '')}"
+    folder, info = stage(python_envs.installed_package(python), ROOT / "build" / f"addon-stage-{tag}")
     zip_path = dist / f"{ADDON_ID}-{info['version']}-{info['platform']}-{info['python_tag']}.zip"
     zip_folder(folder, zip_path)
     return zip_path
@@ -141,14 +140,14 @@ def build_zip(build_dir: pathlib.Path, dist: pathlib.Path, run_build: bool = Tru
 
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--build-dir", default=str(ROOT / "build"))
+    parser.add_argument("--python", action="append", help="the Python version of the Blenders to build for "
+                        f"(repeatable; default: each of {', '.join(BLENDER_PYTHONS)} this machine has)")
     parser.add_argument("--dist", default=str(ROOT / "dist"))
     parser.add_argument("--no-build", action="store_true", help="package an existing build as it is")
-    parser.add_argument("-j", "--jobs", type=int, default=2)
     args = parser.parse_args(argv)
-    zip_path = build_zip(pathlib.Path(args.build_dir).resolve(), pathlib.Path(args.dist).resolve(),
-                         run_build=not args.no_build, jobs=args.jobs)
-    print(zip_path)
+    versions = args.python or [v for v in BLENDER_PYTHONS if python_envs.find_python(v)]
+    for version in versions:
+        print(build_zip(version, pathlib.Path(args.dist).resolve(), run_build=not args.no_build))
     return 0
 
 

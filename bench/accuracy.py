@@ -1,6 +1,6 @@
 """Labeling accuracy of every method on the lab-labeled takes, scenario by scenario.
 
-    PYTHONPATH=build/python /usr/bin/python3 bench/accuracy.py [--data DIR] [--methods robust,som]
+    .venv/bin/python bench/accuracy.py [--data DIR] [--methods robust,som]
 
 For each labeled motion take in DIR (default ../shared/data beside the project) it strips the
 labels, shuffles each frame's points and cuts trajectories into fragments at every gap

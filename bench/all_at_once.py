@@ -1,7 +1,7 @@
 """Every perturbation at once on the OpenSim takes: not a row of bench/accuracy.py, where each
 scenario comes alone, but what a real unlabeled capture looks like.
 
-    PYTHONPATH=build/python /usr/bin/python3 bench/all_at_once.py [--data DIR] [--draws N]
+    .venv/bin/python bench/all_at_once.py [--data DIR] [--draws N]
 
 Each draw strips, shuffles and fragments the take after 5 % gaps of 1-10 frames, 2 mm of noise,
 a random turn about the up axis and 3 ghost points per frame together, and labels it with the

@@ -1,6 +1,6 @@
 """Read and write speed of every format on the shared captures (skips when absent).
 
-    PYTHONPATH=build/python /usr/bin/python3 bench/io_speed.py
+    .venv/bin/python bench/io_speed.py
 """
 
 import os

@@ -2,7 +2,7 @@
 grid of (epsilon, sigma, lpm), the best triple, and how well the default and the
 best triple label the take.
 
-    PYTHONPATH=build/python /usr/bin/python3 bench/som_error_surface.py [--markers full] [--rate 60]
+    .venv/bin/python bench/som_error_surface.py [--markers full] [--rate 60]
         [--symmetric-lengths] [--gaps 0.01]
 """
 

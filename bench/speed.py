@@ -1,6 +1,6 @@
 """Frames per second of the labelers on the synthetic full-body take, in one run.
 
-    PYTHONPATH=build/python /usr/bin/python3 bench/speed.py [--frames N] [--seed S]
+    .venv/bin/python bench/speed.py [--frames N] [--seed S]
 
 Each implementation is one row of IMPLEMENTATIONS: a name and the labeling
 call. Every row labels the same frames (a T-pose second, then walking; the

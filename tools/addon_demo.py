@@ -1,11 +1,11 @@
 """The add-on half of `make demo`: labels the embedded synthetic sample through
 the documented batch command, into build/demo/labeled.blend.
 
-    PYTHONPATH=build/python /usr/bin/python3 tools/addon_demo.py [BUILD_DIR]
+    .venv/bin/python tools/addon_demo.py
 
 Writes the unlabeled take (C3D) and its template (marker-set JSON with rest
 positions) from mocaplabel.synthetic, installs the add-on zip into
-build/demo/scripts/addons (as a user unzips it), then runs exactly
+build/demo/scripts/addons (as a user unzips it), then runs the documented batch command
 
     blender -b --factory-startup --python-expr "import mocap_labeler.batch as b; b.main()" -- \\
         label take.c3d -o labeled.blend --template template.json --export labeled.c3d
@@ -13,14 +13,12 @@ build/demo/scripts/addons (as a user unzips it), then runs exactly
 
 from __future__ import annotations
 
-import os
 import pathlib
-import shutil
-import subprocess
 import sys
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests" / "blender"))
+import blenders  # noqa: E402
 from stage_addon import build_zip, install_zip  # noqa: E402
 
 
@@ -56,23 +54,18 @@ def accuracy(export: pathlib.Path, truth) -> str:
 
 
 def main(argv: list[str]) -> int:
-    build_dir = (pathlib.Path(argv[0]) if argv else ROOT / "build").resolve()
-    blender = shutil.which("blender")
-    if not blender:
+    blender = blenders.debian_blender()
+    if blender is None:
         print("blender is not installed (make deps installs it)", file=sys.stderr)
         return 1
-    demo = build_dir / "demo"
+    demo = ROOT / "build" / "demo"
     demo.mkdir(parents=True, exist_ok=True)
     take_path, template_path, truth = write_sample(demo)
     user_scripts = demo / "scripts"
-    install_zip(build_zip(build_dir, demo / "dist"), user_scripts / "addons")
+    install_zip(build_zip(blender.python_version, demo / "dist"), user_scripts / "addons")
     out, export = demo / "labeled.blend", demo / "labeled.c3d"
-    env = dict(os.environ, BLENDER_USER_SCRIPTS=str(user_scripts))
-    env.pop("PYTHONPATH", None)  # the installed add-on, as a user has it
-    cmd = [blender, "-b", "--factory-startup", "--python-expr", "import mocap_labeler.batch as b; b.main()",
-           "--", "label", str(take_path), "-o", str(out), "--template", str(template_path),
-           "--export", str(export)]
-    done = subprocess.run(cmd, env=env, capture_output=True, text=True)
+    done = blender.run(blenders.BATCH_EXPR, user_scripts, args=["label", str(take_path), "-o", str(out), "--template",
+                                                       str(template_path), "--export", str(export)])
     for line in done.stdout.splitlines():
         if line.startswith("mocap_labeler:"):
             print(line)

@@ -1,6 +1,6 @@
 """Writes the fuzzers' seed corpus with the project's own writers.
 
-    PYTHONPATH=build/python /usr/bin/python3 native/fuzz/make_corpus.py
+    .venv/bin/python native/fuzz/make_corpus.py
 
 Small files only: a few frames, missing samples, odd names, many labels, and
 C3D variants with the processor byte and the scale sign switched so the DEC,

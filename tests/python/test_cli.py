@@ -120,3 +120,25 @@ def test_bad_param_exits_2(tmp_path, shared_data):
     r = run("label", src, "-o", tmp_path / "o.c3d", "--template", src, "--markerset", shared_data / MARKERSET,
             "--method", "som", "--param", "no_such_thing=1", check=False)
     assert r.returncode == 2 and "unknown parameter 'no_such_thing'" in r.stderr
+
+
+def test_installed_command_labels_a_raw_take(tmp_path):
+    """`pip install .` puts a `mocaplabel` command beside the interpreter; it labels
+    a raw take (shuffled fragments, gaps) with the default method."""
+    from mocaplabel import scenarios, synthetic
+
+    command = os.path.join(os.path.dirname(sys.executable), "mocaplabel")
+    assert os.access(command, os.X_OK), f"no installed `mocaplabel` command beside {sys.executable}"
+    take = synthetic.make_take("full", frames=120, rate=60.0, tpose_frames=20, seed=6)
+    raw = scenarios.make_raw(scenarios.random_gaps(take.truth, share=0.03, rng=1), rng=2)
+    write_capture(tmp_path / "take.c3d", raw.as_capture(60.0, rng=3))
+    synthetic.write_markerset_json(str(tmp_path / "template.json"), "full")
+    r = subprocess.run([command, "label", tmp_path / "take.c3d", "-o", tmp_path / "labeled.c3d",
+                        "--template", tmp_path / "template.json"], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    labeled = read_capture(tmp_path / "labeled.c3d")
+    assert labeled.labels[:len(take.markerset.marker_names)] == list(take.markerset.marker_names)
+    markers = len(take.markerset.marker_names)
+    seen = labeled.present()[:, :markers]
+    err = np.linalg.norm(labeled.points[:, :markers][seen] - take.truth[seen], axis=1)
+    assert seen.mean() > 0.9 and (err < 1e-3).mean() > 0.99

@@ -1,4 +1,5 @@
-"""The command-line labeler: ``python3 -m mocaplabel <command> ...``.
+"""The command-line labeler: ``mocaplabel <command> ...`` (the installed command) or
+``python -m mocaplabel <command> ...``.
 
 Commands: info, convert, label, strip (make a scored test copy of a labeled
 file) and demo. Bad input (a missing file, a wrong format, a marker set that
@@ -57,7 +58,7 @@ def main(argv: list[str] | None = None) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
-        prog="python3 -m mocaplabel",
+        prog="mocaplabel",
         description="Label optical motion-capture markers. Formats: " + ", ".join(FORMATS) + ".",
     )
     sub = parser.add_subparsers(metavar="command")
