@@ -5,11 +5,16 @@
         label (INPUT.c3d|INPUT.trc | --source NAME) -o OUT.blend \\
         (--rig ARMATURE | --template STATIC --markerset SET.json) \\
         [--method robust|som] [--param KEY=VALUE ...] [--seed N] [--no-armature] \\
-        [--export LABELED.trc|.c3d]
+        [--export LABELED.trc|.c3d] [--scene SCENE.blend]
+
+or, with Blender as a Python module (bpy, no `blender` program), the same
+arguments as a list: `import bpy, mocap_labeler.batch as b; b.main(["label", ...])`
+(`--scene` opens the scene there, as `blender SCENE.blend` does).
 
 Enables the add-on when it is not enabled yet, labels, writes OUT.blend
 atomically (a temporary copy renamed over the target, so a failed run never
 leaves half a file) and exits 0, or exits non-zero with the reason on stderr.
+`run_command(argv)` does the same and returns the exit status instead.
 """
 
 from __future__ import annotations
@@ -53,6 +58,7 @@ def build_parser() -> argparse.ArgumentParser:
     label.add_argument("--seed", type=int, default=0)
     label.add_argument("--no-armature", action="store_true", help="write only the labeled empties")
     label.add_argument("--export", help="also write the labeled markers to this .c3d or .trc")
+    label.add_argument("--scene", help="open this .blend first (what `blender -b SCENE.blend` does)")
     return parser
 
 
@@ -128,6 +134,11 @@ def run(args: argparse.Namespace, log=print) -> None:
 
     from . import axes, labeled_export, ops_label, pipeline, scene_sources
 
+    if args.scene:
+        if not os.path.isfile(args.scene):
+            raise FileNotFoundError(2, "no such scene", args.scene)
+        bpy.ops.wm.open_mainfile(filepath=os.path.abspath(args.scene))
+        ensure_enabled()
     if args.input and not bpy.data.filepath:
         # No scene was opened: label into an empty file, not the factory cube.
         bpy.ops.wm.read_homefile(use_empty=True)
@@ -159,9 +170,8 @@ def run(args: argparse.Namespace, log=print) -> None:
     log(f"mocap_labeler: saved {os.path.abspath(args.output)}")
 
 
-def main(argv: list[str] | None = None) -> None:
-    """Entry point of the batch command; always ends the process with sys.exit."""
-    argv = script_args(sys.argv if argv is None else argv)
+def run_command(argv: list[str]) -> int:
+    """The batch command on its own arguments (without Blender's); its exit status."""
     code = EXIT_OK
     try:
         args = parse_args(argv)
@@ -184,4 +194,10 @@ def main(argv: list[str] | None = None) -> None:
         code = EXIT_FAILED
     sys.stdout.flush()
     sys.stderr.flush()
-    sys.exit(code)
+    return code
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Entry point of the batch command; always ends the process with sys.exit.
+    Without `argv`, the arguments after Blender's '--'."""
+    sys.exit(run_command(script_args(sys.argv) if argv is None else list(argv)))

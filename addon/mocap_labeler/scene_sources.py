@@ -394,11 +394,13 @@ def _evaluate_point_armature(ob, bones, fcurves, paths, scene, fps):
 
 
 def _mesh_cache_is_plain(ob, mod) -> bool:
-    """The modifier's output is the file's sample, unchanged (BLENDER.md)."""
+    """The modifier's output is the file's sample, unchanged (BLENDER.md).
+    flip_axis is a set of axis names in 3.x and a vector of three booleans in 4.x:
+    any() reads both."""
     active = [m for m in ob.modifiers if m.show_viewport]
     return (active == [mod] and mod.play_mode == "SCENE" and mod.time_mode == "FRAME"
             and mod.deform_mode == "OVERWRITE" and abs(mod.factor - 1.0) < 1e-6 and not mod.vertex_group
-            and mod.forward_axis == "POS_Y" and mod.up_axis == "POS_Z" and not mod.flip_axis
+            and mod.forward_axis == "POS_Y" and mod.up_axis == "POS_Z" and not any(mod.flip_axis)
             and ob.parent is None and len(ob.constraints) == 0 and not compat.animation_fcurves(ob)
             and not _has_drivers(ob))
 

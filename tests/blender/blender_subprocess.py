@@ -1,19 +1,16 @@
-"""Launching another Blender from a test, with the add-on installed from the
-built zip into a user-scripts folder of its own (nothing else set up)."""
+"""Launching another Blender from a test: a fresh process of the Blender the
+tests run in (Debian's `blender -b`, or Python with bpy), with the add-on
+installed from the built zip into a user-scripts folder of its own."""
 
 from __future__ import annotations
 
 import os
 import pathlib
-import shutil
-import subprocess
 import sys
 import zipfile
 
+import blenders
 import pytest
-
-BLENDER = shutil.which("blender")
-BATCH_EXPR = "import mocap_labeler.batch as b; b.main()"
 
 
 def addon_zip() -> pathlib.Path:
@@ -33,24 +30,22 @@ def unzip_addon(user_scripts: pathlib.Path) -> pathlib.Path:
     return user_scripts
 
 
-def run_blender(args: list[str], user_scripts: pathlib.Path, cwd=None, timeout: float = 120):
-    """blender -b --factory-startup ARGS with that user folder; CompletedProcess (text)."""
-    env = dict(os.environ, BLENDER_USER_SCRIPTS=str(user_scripts))
-    env.pop("PYTHONPATH", None)
-    env.pop("MOCAPLABEL_TEST_ZIP", None)
-    return subprocess.run([BLENDER, "-b", "--factory-startup", *args], env=env, cwd=cwd, timeout=timeout,
-                          capture_output=True, text=True)
+def run_code(code: str, user_scripts: pathlib.Path, args: list[str] = (), blend=None, cwd=None,
+             timeout: float = 300):
+    """`code` in a fresh Blender with that user folder (after opening `blend`);
+    CompletedProcess (text); the exit status is 1 when the code raises."""
+    return blenders.current().run(code, user_scripts, args=list(args), blend=blend, cwd=cwd, timeout=timeout)
 
 
 def run_batch(batch_args: list[str], user_scripts: pathlib.Path, blend: str | None = None, cwd=None):
-    """The documented batch form: blender -b --factory-startup [SCENE] --python-expr ... -- ARGS."""
-    scene = [str(blend)] if blend else []
-    return run_blender([*scene, "--python-expr", BATCH_EXPR, "--", *batch_args], user_scripts, cwd=cwd)
+    """The documented batch form: blender -b --factory-startup [SCENE] --python-expr ... -- ARGS
+    (with bpy: the same code, its arguments after '--')."""
+    return run_code(blenders.BATCH_EXPR, user_scripts, batch_args, blend=blend, cwd=cwd)
 
 
 def run_script(code: str, user_scripts: pathlib.Path):
     """Python code run in a fresh Blender; exits 1 when it raises."""
-    return run_blender(["--python-exit-code", "1", "--python-expr", code], user_scripts)
+    return run_code(code, user_scripts)
 
 
 def python_tag() -> str:

@@ -1,5 +1,6 @@
 """Installs the add-on as a user would: builds the zip with build_addon.py
-(from an existing build) and unzips it into an add-ons folder.
+(for the Python of the Blender that will load it) and unzips it into an
+add-ons folder.
 
 Used by the headless test runner and by the tests that launch Blender again
 (batch command, fresh installs).
@@ -10,6 +11,7 @@ from __future__ import annotations
 import pathlib
 import shutil
 import sys
+import tempfile
 import zipfile
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -17,11 +19,11 @@ sys.path.insert(0, str(ROOT))
 import build_addon  # noqa: E402
 
 
-def build_zip(build_dir: pathlib.Path, dist: pathlib.Path) -> pathlib.Path:
-    """The add-on zip of an existing build (no compiling here)."""
-    if not (build_dir / "python" / "mocaplabel").is_dir():
-        raise SystemExit(f"{build_dir}/python/mocaplabel is missing: run `make build` first")
-    return build_addon.build_zip(build_dir, dist, run_build=False)
+def build_zip(python_version: str, dist: pathlib.Path) -> pathlib.Path:
+    """The add-on zip for Blenders running Python `python_version`; the
+    project's .venv is used as `make build` left it, another Python's build
+    environment is brought up to date first."""
+    return build_addon.build_zip(python_version, dist)
 
 
 def install_zip(zip_path: pathlib.Path, addons_dir: pathlib.Path) -> pathlib.Path:
@@ -37,9 +39,7 @@ def install_zip(zip_path: pathlib.Path, addons_dir: pathlib.Path) -> pathlib.Pat
     return target
 
 
-def stage_addon(addons_dir: pathlib.Path, build_dir: pathlib.Path) -> pathlib.Path:
-    """Zip an existing build and unzip it into addons_dir (what run_blender_script.py uses)."""
-    import tempfile
-
+def stage_addon(addons_dir: pathlib.Path, python_version: str) -> pathlib.Path:
+    """Zip the build for `python_version` and unzip it into addons_dir."""
     with tempfile.TemporaryDirectory(prefix="mocaplabel-zip-") as tmp:
-        return install_zip(build_zip(build_dir, pathlib.Path(tmp)), addons_dir)
+        return install_zip(build_zip(python_version, pathlib.Path(tmp)), addons_dir)
