@@ -52,11 +52,19 @@ def venv_python(venv: pathlib.Path) -> pathlib.Path:
     return venv / "bin" / "python"
 
 
+READY_MARKER = ".mocaplabel-ready"
+
+
+def venv_ready(venv: pathlib.Path) -> bool:
+    """Whether `venv` was made to the end (its marker file is written last)."""
+    return (venv / READY_MARKER).is_file() and venv_python(venv).exists()
+
+
 def ensure_venv(venv: pathlib.Path, python: str, requirements: tuple[str, ...] = ()) -> pathlib.Path:
     """The interpreter of `venv`, made from `python` with `requirements` installed
     on first use. A venv is only taken as made once its marker file exists, so a
     run cut off half-way is redone, not trusted."""
-    marker = venv / ".mocaplabel-ready"
+    marker = venv / READY_MARKER
     wanted = "\n".join(requirements)
     if marker.is_file() and marker.read_text() == wanted and venv_python(venv).exists():
         return venv_python(venv)

@@ -103,6 +103,8 @@ def bpy_blender(version: str, python_version: str) -> Blender | None:
     if python is None:
         return None
     venv = cache_dir() / f"bpy-{version}-cp{python_version.replace('.', '')}"
+    if not python_envs.venv_ready(venv):
+        print(f"bpy {version}: first use on this machine, installing it into {venv}", flush=True)
     env_python = python_envs.ensure_venv(venv, python, (f"bpy=={version}", "pytest"))
     return Blender(f"bpy {version}", python_version, str(env_python), is_module=True)
 
