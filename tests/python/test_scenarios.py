@@ -212,3 +212,23 @@ def test_swap_fragments_says_when_nothing_can_swap():
     truth = np.zeros((5, 1, 3), dtype=np.float32)  # one marker: no pair to swap
     with pytest.raises(ValueError, match="places to swap"):
         scenarios.swap_fragments(scenarios.make_raw(truth, np.random.default_rng(0)), 1, np.random.default_rng(0))
+
+
+def test_cut_fragments_split_runs_where_the_marker_stays_seen(take):
+    rng = np.random.default_rng(5)
+    raw = scenarios.make_raw(take.truth, rng)
+    cut = scenarios.cut_fragments(raw, 15, rng)
+    np.testing.assert_array_equal(cut.points, raw.points)
+    np.testing.assert_array_equal(cut.truth_labels, raw.truth_labels)
+    assert cut.n_fragments == raw.n_fragments + 15
+    ok = cut.fragments >= 0
+    np.testing.assert_array_equal(ok, raw.fragments >= 0)
+    frag, truth = cut.fragments[ok], cut.truth_labels[ok]
+    # each fragment, old or new, still carries one marker, the one fragment_truth names
+    for i in np.unique(frag):
+        assert set(truth[frag == i].tolist()) == {int(cut.fragment_truth[i])}
+    # every cut falls inside a visible run: the new fragment's first frame had the marker seen before it
+    for i in range(raw.n_fragments, cut.n_fragments):
+        f, s = np.argwhere(cut.fragments == i)[0]
+        marker = cut.truth_labels[f, s]
+        assert f > 0 and marker in cut.truth_labels[f - 1]

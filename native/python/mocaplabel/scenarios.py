@@ -337,3 +337,28 @@ def swap_fragments(raw: RawTake, swaps: int = 10, rng=None) -> RawTake:
         later[is_a], later[is_b] = fb, fa
         done += 1
     return RawTake(raw.points, fragments, raw.truth_labels, raw.fragment_truth)
+
+
+def cut_fragments(raw: RawTake, cuts: int = 20, rng=None) -> RawTake:
+    """The raw take with ``cuts`` fragments cut in two inside a visible run, as a raw tracker does
+    when it loses a trajectory's identity for a moment: at a random frame a fragment seen the frame
+    before continues under a new id (n_fragments, n_fragments + 1, ...). ``fragment_truth`` grows to
+    match; ``truth_labels`` stay right. Fewer cuts where the take has too few places for them.
+    """
+    rng = _generator(rng)
+    fragments = raw.fragments.copy()
+    truth = list(raw.fragment_truth)
+    for _ in range(cuts):
+        for _try in range(100):
+            if raw.frames < 2:
+                break
+            t = int(rng.integers(1, raw.frames))
+            ids = fragments[t][fragments[t] >= 0]
+            ids = ids[np.isin(ids, fragments[t - 1])]
+            if ids.size:
+                old = int(rng.choice(ids))
+                later = fragments[t:]
+                later[later == old] = len(truth)
+                truth.append(truth[old])
+                break
+    return RawTake(raw.points, fragments, raw.truth_labels, np.asarray(truth, dtype=np.int32))

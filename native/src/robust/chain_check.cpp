@@ -106,7 +106,7 @@ int exchange_stretches(const std::vector<Group>& pairs, const BodyModel& body, c
   auto fill_slots = [&](Index f) {
     std::fill(slot_of.begin(), slot_of.end(), Index{-1});
     for (Index s = 0; s < take.points; ++s) {
-      const std::int32_t m = labels[f * take.points + s];
+      const std::int32_t m = labels[take.cell(f, s)];
       if (m >= 0 && m < n_markers) slot_of[static_cast<size_t>(m)] = s;
     }
   };
@@ -194,7 +194,7 @@ int exchange_stretches(const std::vector<Group>& pairs, const BodyModel& body, c
   for (auto& f : frag_of) f.fill(-1);
   std::array<Index, kMaxGroup> slots{}, moved_slots{};
   std::array<std::int32_t, kMaxGroup> frags{};
-  auto fragment = [&](Index f, Index s) { return fragments ? fragments[f * take.points + s] : std::int32_t{-1}; };
+  auto fragment = [&](Index f, Index s) { return fragments ? fragments[take.cell(f, s)] : std::int32_t{-1}; };
   int exchanged = 0;
   auto close = [&](size_t k, Index end) {
     const Group& p = pairs[k];
@@ -209,7 +209,7 @@ int exchange_stretches(const std::vector<Group>& pairs, const BodyModel& body, c
     if (b0 >= 0 && part && (by_votes || by_sums)) {
       for (Index f = b0; f < end; ++f)
         for (Index s = 0; s < take.points; ++s) {
-          std::int32_t& l = labels[f * take.points + s];
+          std::int32_t& l = labels[take.cell(f, s)];
           for (size_t i = 0; i < p.m.size(); ++i)
             if (l == p.m[i]) {
               l = p.next(i);

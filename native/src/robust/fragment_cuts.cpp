@@ -68,9 +68,10 @@ std::vector<std::int32_t> cut_swapped_fragments(const PointFrames& take, const s
         continue;
       }
       const History& h = hist[static_cast<size_t>(row[s])];
-      if (h.frame1 != t - 1) continue;
+      // Seen the frame before (frame1 is -1, which is t - 1 at frame 0, until it was seen at all).
+      if (h.frame1 < 0 || h.frame1 != t - 1) continue;
       const Eigen::Vector3d x1 = take.at(t - 1, h.slot1);
-      const bool moving = h.frame2 == t - 2 && h.piece2 == h.piece1;
+      const bool moving = h.frame2 >= 0 && h.frame2 == t - 2 && h.piece2 == h.piece1;
       tracks.push_back({static_cast<size_t>(row[s]), take.at(t, s),
                         moving ? Eigen::Vector3d(2.0 * x1 - take.at(t - 2, h.slot2)) : x1});
     }

@@ -72,7 +72,7 @@ int drop_coexisting_claims(const PointFrames& take, const std::int32_t* fragment
   for (Index f = 0; f < take.frames; ++f) {
     here.clear();
     for (Index s = 0; s < take.points; ++s) {
-      const Index c = f * take.points + s;
+      const Index c = take.cell(f, s);
       if (fragments[c] < 0 || !take.present(f, s)) continue;
       const std::int32_t g = dense(fragments[c]);
       for (const auto& [l, sup] : claims[static_cast<size_t>(g)].support)

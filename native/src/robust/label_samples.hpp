@@ -46,7 +46,7 @@ struct Samples {
     for (Index f = 0; f < take.frames; f += stride) {
       std::vector<Index> slot_of(static_cast<size_t>(n_markers), -1);
       for (Index s = 0; s < take.points; ++s) {
-        const std::int32_t m = labels[f * take.points + s];
+        const std::int32_t m = labels[take.cell(f, s)];
         if (m >= 0) slot_of[static_cast<size_t>(m)] = s;
       }
       frames.push_back(f);

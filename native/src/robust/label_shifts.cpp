@@ -61,19 +61,19 @@ double set_errors(const FitSet& set, const PointFrames& take, Index f, const std
 bool apply_shift(const Shift& s, const PointFrames& take, const std::int32_t* fragments, int n_markers,
                  std::vector<Index>& slot_of, std::int32_t* labels, float* confidence) {
   bool changed = false;
-  auto frag = [&](Index f, Index t) { return fragments[f * take.points + t]; };
+  auto frag = [&](Index f, Index t) { return fragments[take.cell(f, t)]; };
   for (Index f = 0; f < take.frames; ++f) {
     Index q = -1, p1 = -1, p2 = -1;
     std::fill(slot_of.begin(), slot_of.end(), Index{-1});
     for (Index t = 0; t < take.points; ++t) {
-      const std::int32_t l = labels[f * take.points + t], g = frag(f, t);
+      const std::int32_t l = labels[take.cell(f, t)], g = frag(f, t);
       if (l >= 0 && l < n_markers) slot_of[static_cast<size_t>(l)] = t;
       if (g == s.q && (l < 0 || l >= n_markers) && take.present(f, t)) q = t;
       if (g == s.f1 && l == s.y1) p1 = t;
       if (s.y2 >= 0 && g == s.f2 && l == s.y2) p2 = t;
     }
     if (p1 < 0 && p2 < 0 && q < 0) continue;
-    auto cell = [&](Index t) { return static_cast<size_t>(f * take.points + t); };
+    auto cell = [&](Index t) { return static_cast<size_t>(take.cell(f, t)); };
     auto free_for = [&](std::int32_t m, Index except) {
       const Index held = slot_of[static_cast<size_t>(m)];
       return held < 0 || held == except;
@@ -103,7 +103,7 @@ int one_round(const BodyModel& body, const PointFrames& take, const std::int32_t
   const int n_markers = body.marker_count();
   std::map<Shift, Evidence> evidence;
   std::vector<Index> slot_of(static_cast<size_t>(n_markers)), free_slots, place, moved;
-  auto frag = [&](Index f, Index s) { return fragments[f * take.points + s]; };
+  auto frag = [&](Index f, Index s) { return fragments[take.cell(f, s)]; };
   // Squared errors of marker m at slot s to its labeled neighbours across
   // a joint (tolerance tripled over the length, as in the tracker's gate);
   // `count`: how many were judged.
@@ -123,7 +123,7 @@ int one_round(const BodyModel& body, const PointFrames& take, const std::int32_t
     std::fill(slot_of.begin(), slot_of.end(), Index{-1});
     free_slots.clear();
     for (Index s = 0; s < take.points; ++s) {
-      const std::int32_t m = labels[f * take.points + s];
+      const std::int32_t m = labels[take.cell(f, s)];
       if (m >= 0 && m < n_markers) slot_of[static_cast<size_t>(m)] = s;
       else if (take.present(f, s) && frag(f, s) >= 0) free_slots.push_back(s);
     }

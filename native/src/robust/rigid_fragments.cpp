@@ -52,7 +52,7 @@ class RigidFragments {
     slot_of_.assign(frames_.size() * static_cast<size_t>(body.marker_count()), -1);
     for (size_t k = 0; k < frames_.size(); ++k)
       for (Index s = 0; s < take.points; ++s) {
-        const Index c = frames_[k] * take.points + s;
+        const Index c = take.cell(frames_[k], s);
         if (labels[c] >= 0 && take.present(frames_[k], s)) slot(static_cast<Index>(k), labels[c]) = s;
         if (fragments[c] >= 0 && take.present(frames_[k], s)) ids_.push_back(fragments[c]);
       }
@@ -77,7 +77,7 @@ class RigidFragments {
     samples_.assign(ids_.size(), {});
     for (size_t k = 0; k < frames_.size(); ++k)
       for (Index s = 0; s < take.points; ++s) {
-        const std::int32_t id = fragments[frames_[k] * take.points + s];
+        const std::int32_t id = fragments[take.cell(frames_[k], s)];
         if (id >= 0 && take.present(frames_[k], s)) samples_[index_of(id)].push_back({static_cast<Index>(k), s});
       }
   }

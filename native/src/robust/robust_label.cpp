@@ -74,7 +74,7 @@ void write_start(const Start& start, const PointFrames& take, double gate, std::
   const double g2 = gate * gate * start.init.scale * start.init.scale;
   for (size_t m = 0; m < a.size(); ++m) {
     if (a[m] < 0) continue;
-    const Index cell = start.frame * take.points + fp.slots[static_cast<size_t>(a[m])];
+    const Index cell = take.cell(start.frame, fp.slots[static_cast<size_t>(a[m])]);
     const double d2 = (fp.xyz.row(a[m]) - start.init.fitted.row(static_cast<Eigen::Index>(m))).squaredNorm();
     labels[cell] = static_cast<std::int32_t>(m);
     conf[cell] = static_cast<float>(std::exp(-4.5 * d2 / g2));
@@ -256,7 +256,7 @@ Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const
   if (params.keep_positions)
     for (Index f = 0; f < take.frames; ++f)
       for (Index s = 0; s < take.points; ++s) {
-        const std::int32_t m = out.labels[static_cast<size_t>(f * take.points + s)];
+        const std::int32_t m = out.labels[static_cast<size_t>(take.cell(f, s))];
         if (m < 0) continue;
         const float* p = take.point(f, s);
         std::copy(p, p + 3, out.positions.begin() + (f * n_markers + m) * 3);

@@ -32,7 +32,7 @@ int drop_doubtful_seed_labels(const BodyModel& templ, const PointFrames& take, I
     const Index s = fp.slots[r];
     if (row[s] < 0 || row[s] == fresh_label[r]) continue;
     row[s] = -1;
-    confidence[frame * take.points + s] = 0.0f;
+    confidence[take.cell(frame, s)] = 0.0f;
     ++dropped;
   }
   return dropped;

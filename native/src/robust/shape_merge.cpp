@@ -145,8 +145,8 @@ long prefer_sweep_by_shape(const BodyModel& body, const PointFrames& take, const
       for (int i = 0; i < set.own; ++i) {
         const size_t m = static_cast<size_t>(set.markers[static_cast<size_t>(i)]);
         if (slot_a[m] == slot_b[m]) continue;
-        if (slot_a[m] >= 0) d.a_cells.push_back(f * points + slot_a[m]);
-        if (slot_b[m] >= 0) d.b_cells.push_back(f * points + slot_b[m]);
+        if (slot_a[m] >= 0) d.a_cells.push_back(take.cell(f, slot_a[m]));
+        if (slot_b[m] >= 0) d.b_cells.push_back(take.cell(f, slot_b[m]));
       }
       open[k].frames.push_back(std::move(d));
     }

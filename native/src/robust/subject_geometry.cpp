@@ -40,7 +40,7 @@ void measure_subject_geometry(BodyModel& body, const PointFrames& take, const st
   for (Index f = 0; f < take.frames; f += stride) {
     std::fill(slot_of.begin(), slot_of.end(), -1);
     for (Index s = 0; s < take.points; ++s) {
-      const Index c = f * take.points + s;
+      const Index c = take.cell(f, s);
       if (labels[c] >= 0 && confidence[c] >= min_confidence) slot_of[static_cast<size_t>(labels[c])] = s;
     }
     for (size_t i = 0; i < sets.size(); ++i) {

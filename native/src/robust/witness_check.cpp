@@ -144,7 +144,7 @@ double difference(const PointFrames& take, Index f, Index sa, Index sb, Index se
 // far apart each pair is.
 bool measure_witnesses(const PointFrames& take, const std::int32_t* fragments, LabelSlots& slot,
                        std::vector<Pair>& pairs, std::vector<Witness>& witnesses, double noise, double steady) {
-  auto fragment = [&](Index f, Index s) { return fragments ? fragments[f * take.points + s] : std::int32_t{-1}; };
+  auto fragment = [&](Index f, Index s) { return fragments ? fragments[take.cell(f, s)] : std::int32_t{-1}; };
   for (Index f = 0; f < take.frames; ++f) {
     slot.frame(f);
     for (Pair& p : pairs)
@@ -225,7 +225,7 @@ Index free_mate(const PointFrames& take, const std::int32_t* fragments, const st
   const Eigen::Vector3d x = take.at(f, s);
   Index found = -1;
   for (Index q = 0; q < take.points; ++q) {
-    const Index c = f * take.points + q;
+    const Index c = take.cell(f, q);
     if (labels[c] >= 0 || fragments[c] < 0 || !take.present(f, q)) continue;
     if (std::abs((take.at(f, q) - x).norm() - length) >= tolerance) continue;
     if (found >= 0) return -1;
@@ -242,7 +242,7 @@ void shift(const Pair& p, const Candidate& c, const PointFrames& take, const std
   for (Index f = c.begin; f < c.end; ++f) {
     Index held = -1, free = -1;
     for (Index s = 0; s < take.points; ++s) {
-      const Index cell = f * take.points + s;
+      const Index cell = take.cell(f, s);
       if (labels[cell] == c.lone) held = cell;
       else if (labels[cell] < 0 && fragments[cell] == c.free) free = cell;
     }
@@ -345,7 +345,7 @@ int exchange_witnessed_stretches(const BodyModel& body, const PointFrames& take,
     for (size_t wi : p.witnesses) witnesses[wi].stretch = Moments{};
     p.begin = -1;
   };
-  auto fragment = [&](Index f, Index s) { return fragments ? fragments[f * take.points + s] : std::int32_t{-1}; };
+  auto fragment = [&](Index f, Index s) { return fragments ? fragments[take.cell(f, s)] : std::int32_t{-1}; };
   // Stretches as in the pair check: both labeled, on the same fragments.
   // Where one of the two is labeled and the other's label on no point (a
   // label back after a gap on its mate's point, its own point left free),

@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "mocaplabel/core/checks.hpp"
+
 namespace mocaplabel {
 
 using Index = std::int64_t;
@@ -17,7 +19,13 @@ struct PointFrames {
   Index frames = 0;
   Index points = 0;  // slots per frame
 
-  const float* point(Index frame, Index slot) const { return xyz + (frame * points + slot) * 3; }
+  // The flat index of a (frame, slot) cell, for the per-cell arrays beside the
+  // points (labels, fragments, confidence); checked in checked builds.
+  Index cell(Index frame, Index slot) const {
+    MOCAPLABEL_CHECK_INDEX(frame >= 0 && frame < frames && slot >= 0 && slot < points);
+    return frame * points + slot;
+  }
+  const float* point(Index frame, Index slot) const { return xyz + cell(frame, slot) * 3; }
   bool present(Index frame, Index slot) const {
     const float* p = point(frame, slot);
     return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
