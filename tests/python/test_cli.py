@@ -142,3 +142,21 @@ def test_installed_command_labels_a_raw_take(tmp_path):
     seen = labeled.present()[:, :markers]
     err = np.linalg.norm(labeled.points[:, :markers][seen] - take.truth[seen], axis=1)
     assert seen.mean() > 0.9 and (err < 1e-3).mean() > 0.99
+
+
+def test_label_with_a_set_named_by_point_descriptions(tmp_path, shared_data):
+    """Motion Analysis names the medial and lateral knee markers alike (RKNE twice); the
+    marker set names them by their descriptions, and the CLI finds them there as Python does."""
+    import pathlib
+
+    take = shared_data / "c3d_samples" / "sample00_Motion_Analysis_Corporation_Walk1.c3d"
+    markerset = pathlib.Path(__file__).resolve().parents[2] / "bench" / "markersets" / "mac_full_body_25.markerset.json"
+    run("strip", take, tmp_path / "raw.c3d", "--key", tmp_path / "key.json", "--seed", "2", "--gaps", "0.02",
+        "--markerset", markerset)
+    r = run("label", tmp_path / "raw.c3d", "-o", tmp_path / "labeled.c3d", "--template", take,
+            "--markerset", markerset, "--score", tmp_path / "key.json")
+    assert "labeled 151 frames, 25 markers" in r.stdout
+    # The names found in the descriptions: most labels right (the rest is the labeler's own
+    # accuracy on this take, from a template of the whole walk).
+    accuracy = float(re.search(r"accuracy: ([\d.]+) %", r.stdout).group(1))
+    assert accuracy > 80.0

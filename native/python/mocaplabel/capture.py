@@ -64,13 +64,37 @@ class Capture:
             raise KeyError(label) from None
 
     def columns_of(self, names) -> list[int]:
-        """Column index of each name, in the order given; ValueError names every missing one."""
-        columns, missing = [], []
-        for name in names:
-            try:
-                columns.append(self.column(name))
-            except KeyError:
-                missing.append(name)
+        """Column index of each name, in the order given; ValueError names every missing one.
+
+        Names are looked up among the labels, or, when the labels do not hold
+        them all once each and the point descriptions do (C3D POINT:DESCRIPTIONS;
+        Motion Analysis labels a medial and a lateral knee marker both RKNE and
+        tells them apart there), among the descriptions."""
+        columns, missing, doubled = _find_each(self.labels, names)
+        if not missing and not doubled:
+            return columns
+        descriptions = self.meta.get("descriptions") or []
+        if len(descriptions) == self.columns:
+            by_description, missing_there, doubled_there = _find_each(list(descriptions), names)
+            if not missing_there and not doubled_there:
+                return by_description
+        problems = []
         if missing:
-            raise ValueError(f"the capture has no trajectory for: {', '.join(missing)}")
-        return columns
+            problems.append(f"the capture has no trajectory for: {', '.join(missing)}")
+        if doubled:
+            problems.append(f"the capture has more than one trajectory labeled: {', '.join(doubled)}")
+        raise ValueError("; ".join(problems))
+
+def _find_each(names_here: list[str], wanted) -> tuple[list[int], list[str], list[str]]:
+    """(the column of each wanted name, the wanted names absent, those there more than once)."""
+    counts: dict[str, int] = {}
+    for name in names_here:
+        counts[name] = counts.get(name, 0) + 1
+    columns, missing, doubled = [], [], []
+    for name in wanted:
+        count = counts.get(name, 0)
+        if count == 1:
+            columns.append(names_here.index(name))
+        else:
+            (missing if count == 0 else doubled).append(name)
+    return columns, missing, doubled
