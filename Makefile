@@ -19,7 +19,7 @@ APT_PACKAGES := cmake g++ make libeigen3-dev libopenexr-dev libgtest-dev \
                 libx11-6 libxi6 libxrender1 libxxf86vm1 libxfixes3 libxkbcommon0 libsm6 libgl1
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps build test test-cpp test-python test-blender demo bench bench-blender fixtures fuzz clean
+.PHONY: all deps build test test-cpp test-python test-blender demo bench bench-blender fixtures fuzz sanitize clean
 
 all: build
 
@@ -67,19 +67,30 @@ fixtures: build
 bench-blender: build
 	$(PYTHON) tests/blender/run_blender_script.py bench/blender_io.py
 
-# libFuzzer runs of the file readers (clang, ASan, UBSan), FUZZ_SECONDS each,
-# starting from the seed corpus the project's own writers made.
+# The core, the module and the C++ tests under AddressSanitizer and UndefinedBehaviorSanitizer
+# (no recovery, index checks on) in build-sanitize/; then ctest, the Python tests on the sanitized
+# module and the CLI over raw takes made from ../shared/data (tools/sanitize.py), failing on any
+# report. Leaves build-sanitize/bin/mocaplabel, the CLI under the sanitizers.
+SANITIZE_BUILD := build-sanitize
+sanitize: build
+	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOCAPLABEL_SANITIZE=ON \
+	  -DPython_EXECUTABLE=$(CURDIR)/$(PYTHON) -Dpybind11_DIR=$$($(PYTHON) -m pybind11 --cmakedir)
+	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	$(PYTHON) tools/sanitize.py $(SANITIZE_BUILD)
+
+# libFuzzer runs (clang, ASan, UBSan, index checks) of the file readers, from the seed corpus the
+# project's own writers made, and of both labelers on takes decoded from bytes; FUZZ_SECONDS each.
 FUZZ_SECONDS ?= 60
 FUZZ_BUILD ?= build-fuzz
 fuzz: deps
 	CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOCAPLABEL_FUZZ=ON \
 	  -DMOCAPLABEL_BUILD_PYTHON=OFF -DMOCAPLABEL_BUILD_TESTS=OFF
-	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_c3d fuzz_trc
-	for t in c3d trc; do \
-	  mkdir -p $(FUZZ_BUILD)/corpus-$$t && \
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_c3d fuzz_trc fuzz_labeler
+	for t in c3d trc labeler; do \
+	  mkdir -p $(FUZZ_BUILD)/corpus-$$t native/fuzz/corpus/$$t && \
 	  $(FUZZ_BUILD)/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=2048 -max_len=65536 \
 	    -artifact_prefix=$(FUZZ_BUILD)/crash-$$t- $(FUZZ_BUILD)/corpus-$$t native/fuzz/corpus/$$t || exit 1; \
 	done
 
 clean:
-	rm -rf build $(FUZZ_BUILD) dist .venv
+	rm -rf build $(FUZZ_BUILD) $(SANITIZE_BUILD) dist .venv

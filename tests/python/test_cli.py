@@ -160,3 +160,17 @@ def test_label_with_a_set_named_by_point_descriptions(tmp_path, shared_data):
     # accuracy on this take, from a template of the whole walk).
     accuracy = float(re.search(r"accuracy: ([\d.]+) %", r.stdout).group(1))
     assert accuracy > 80.0
+
+
+@pytest.mark.parametrize("frames, message", [(0, "the take has no frames"), (5, "every sample is missing")])
+@pytest.mark.parametrize("method", ["robust", "som"])
+def test_label_a_take_with_nothing_to_label_exits_2(tmp_path, frames, message, method):
+    from mocaplabel import Capture, synthetic
+
+    empty = Capture(np.full((frames, 4, 3), np.nan, np.float32), [f"*{k}" for k in range(4)], 100.0)
+    write_capture(tmp_path / "empty.c3d", empty)
+    synthetic.write_markerset_json(str(tmp_path / "template.json"), "full")
+    r = run("label", tmp_path / "empty.c3d", "-o", tmp_path / "out.c3d", "--template", tmp_path / "template.json",
+            "--method", method, check=False)
+    assert r.returncode == 2 and message in r.stderr and "Traceback" not in r.stderr, r.stderr
+    assert not (tmp_path / "out.c3d").exists()

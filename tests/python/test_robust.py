@@ -190,12 +190,16 @@ def test_bad_inputs_raise_value_error(walk):
         labeling.make_params("robust", {"no_such_knob": 1})
 
 
-def test_empty_and_tiny_takes(walk):
+def test_a_take_without_points_is_refused_by_name(walk):
+    # As the SOM does: nothing to label is the caller's mistake, not a labeling of 0 points.
     model, p = walk.model, _core.RobustParams()
-    empty = _core.robust_label(model, np.zeros((0, 4, 3), np.float32), None, p)
-    assert empty.labels.shape == (0, 4)
-    nothing = _core.robust_label(model, np.full((5, 3, 3), np.nan, np.float32), None, p)
-    assert (nothing.labels == -1).all()
+    with pytest.raises(ValueError, match="the take has no frames"):
+        _core.robust_label(model, np.zeros((0, 4, 3), np.float32), None, p)
+    with pytest.raises(ValueError, match="every sample is missing"):
+        _core.robust_label(model, np.full((5, 3, 3), np.nan, np.float32), None, p)
+    one = np.full((5, 3, 3), np.nan, np.float32)
+    one[2, 1] = walk.truth[2, 0]
+    assert _core.robust_label(model, one, None, p).labels.shape == (5, 3)
 
 
 def test_finds_the_body_again_after_most_markers_were_gone(walk):

@@ -46,8 +46,10 @@ C3dParameters::C3dParameters(const C3dBytes& bytes, std::size_t start) : bytes_(
       Pending e{{}, id};
       e.p.name = name;
       e.p.type = bytes.i8(body);
+      // An error names the parameter, or where it starts when its name is blank.
+      const std::string shown = name.empty() ? "(no name, at byte " + std::to_string(pos) + ")" : name;
       if (e.p.type != -1 && e.p.type != 1 && e.p.type != 2 && e.p.type != 4)
-        bytes.fail("bad parameter block: parameter " + name + " has data type " + std::to_string(e.p.type));
+        bytes.fail("bad parameter block: parameter " + shown + " has data type " + std::to_string(e.p.type));
       const int ndims = bytes.u8(body + 1);
       bytes.need(body + 2, static_cast<std::size_t>(ndims), "a parameter's dimensions");
       std::size_t elements = 1;
@@ -55,7 +57,7 @@ C3dParameters::C3dParameters(const C3dBytes& bytes, std::size_t start) : bytes_(
         int dim = bytes.u8(body + 2 + static_cast<std::size_t>(d));
         e.p.dims.push_back(dim);
         elements *= static_cast<std::size_t>(dim);  // at most 255^255 in theory: checked against the size below
-        if (elements > bytes.size()) bytes.fail("bad parameter block: parameter " + name + " is larger than the file");
+        if (elements > bytes.size()) bytes.fail("bad parameter block: parameter " + shown + " is larger than the file");
       }
       e.p.offset = body + 2 + static_cast<std::size_t>(ndims);
       e.p.elements = elements;

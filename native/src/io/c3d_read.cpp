@@ -102,7 +102,7 @@ Capture read_c3d_bytes(const std::uint8_t* data, std::size_t size, const std::st
   c.rate = params.number("POINT", "RATE").value_or(bytes.f32(word(11)));
   const double data_block = params.count("POINT", "DATA_START").value_or(bytes.u16(word(9)));
   if (!std::isfinite(scale) || scale == 0.0) bytes.fail("bad POINT:SCALE " + std::to_string(scale));
-  if (!(c.rate > 0.0) || !std::isfinite(c.rate)) bytes.fail("bad POINT:RATE " + std::to_string(c.rate));
+  if (!is_sampling_rate(c.rate)) bytes.fail("bad POINT:RATE " + std::to_string(c.rate) + ": not " + rate_rule());
   if (!(points >= 0) || points > 65535) bytes.fail("impossible point count " + std::to_string(points));
   if (!(data_block >= 1) || data_block > 65535) bytes.fail("bad data start block " + std::to_string(data_block));
   const bool is_float = scale < 0;

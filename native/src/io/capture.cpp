@@ -16,9 +16,11 @@ void validate(const Capture& c) {
   if (c.xyz.size() != samples * 3) throw InvalidArgument("points must have shape (frames, columns, 3)");
   if (!c.residuals.empty() && c.residuals.size() != samples)
     throw InvalidArgument("residuals must be empty or have shape (frames, columns)");
-  if (!(c.rate > 0.0) || !std::isfinite(c.rate)) throw InvalidArgument("the rate must be a positive number");
+  if (!is_sampling_rate(c.rate)) throw InvalidArgument("the rate " + std::to_string(c.rate) + " Hz is not " + rate_rule());
   if (c.up_axis != 'Y' && c.up_axis != 'Z') throw InvalidArgument("the up axis must be 'Y' or 'Z'");
 }
+
+std::string rate_rule() { return "a sampling rate (above 0 Hz and at most 1e6 Hz)"; }
 
 double metres_per_unit(const std::string& units) {
   if (units == "mm") return 0.001;

@@ -74,7 +74,8 @@ Capture read_trc_bytes(const char* data, std::size_t size, const std::string& na
   c.up_axis = 'Y';
   auto rate = parse_number(header("DataRate"));
   if (!rate) rate = parse_number(header("CameraRate"));
-  if (!rate || !(*rate > 0) || !std::isfinite(*rate)) fail("bad header: DataRate must be a positive number");
+  if (!rate || !is_sampling_rate(*rate))
+    fail("bad header: DataRate " + std::string(strip(header("DataRate"))) + " is not " + rate_rule());
   c.rate = *rate;
   auto markers = parse_number(header("NumMarkers"));
   const auto names = split_tabs(names_line);
@@ -118,11 +119,28 @@ Capture read_trc_bytes(const char* data, std::size_t size, const std::string& na
     for (Index m = 0; m < c.columns; ++m) {
       float v[3];
       bool present = true;
-      for (int k = 0; k < 3 && present; ++k) {
+      for (int k = 0; k < 3; ++k) {
         const std::size_t at = static_cast<std::size_t>(2 + 3 * m + k);
-        auto x = at < fields.size() ? parse_number(fields[at]) : std::nullopt;
-        present = x && std::isfinite(*x);
-        if (present) v[k] = static_cast<float>(*x * unit);
+        const std::string_view field = at < fields.size() ? strip(fields[at]) : std::string_view();
+        if (field.empty()) {  // an empty field is a missing sample
+          present = false;
+          continue;
+        }
+        const auto x = parse_number(field);
+        // NaN is how some writers mark a missing sample; anything else must be a coordinate.
+        if (x && std::isnan(*x)) {
+          present = false;
+          continue;
+        }
+        const auto where = [&] {
+          return "line " + std::to_string(lines.number()) + ", marker " + c.labels[static_cast<std::size_t>(m)] +
+                 " " + "XYZ"[k] + ": '" + std::string(field) + "' ";
+        };
+        if (!x) fail(where() + "is not a number");
+        const double metres = *x * unit;
+        if (!(std::fabs(metres) <= std::numeric_limits<float>::max()))
+          fail(where() + "is beyond the range of a coordinate (float32)");
+        v[k] = static_cast<float>(metres);
       }
       // All-zero coordinates are how several exporters write a missing marker
       // (as in C3D); no real marker sits exactly on the lab origin.

@@ -195,6 +195,7 @@ Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const
                       const RobustParams& params, int up_axis, const ProgressFn& progress_fn) {
   validate(params);
   if (up_axis < 0 || up_axis > 2) throw InvalidArgument("up_axis must be 0 (X), 1 (Y) or 2 (Z)");
+  require_points(take);
   const int n_markers = model.marker_count();
   Labeling out;
   out.frames = take.frames;
@@ -209,10 +210,6 @@ Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const
 
   const Index passes = params.backward_pass ? 2 : 1;
   ProgressReporter progress(progress_fn, take.frames * passes);
-  if (take.frames == 0 || take.points == 0) {
-    progress.update(0);
-    return out;
-  }
   Eigen::Vector3d up = Eigen::Vector3d::Zero();
   up[up_axis] = 1.0;
 

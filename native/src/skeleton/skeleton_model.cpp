@@ -14,6 +14,13 @@ SkeletonModel::SkeletonModel(MarkerSet markers, Positions rest) : markers_(std::
   for (int m = 0; m < markers_.marker_count(); ++m)
     if (!rest_.row(m).allFinite())
       throw InvalidArgument("the rest position of marker '" + markers_.marker_names()[m] + "' is not finite");
+  // Every distance the labelers use is a fraction of the template's size: a
+  // template without extent (every marker at one point) gives them nothing.
+  if (markers_.marker_count() == 0) throw InvalidArgument("the template has no markers");
+  const double extent = (rest_.rowwise() - rest_.colwise().mean()).rowwise().norm().maxCoeff();
+  if (!(extent >= kMinExtent))
+    throw InvalidArgument("the template's markers (" + std::to_string(markers_.marker_count()) +
+                          ") all lie within 1 mm of one point: a template must span the body");
   build_tree();
 }
 

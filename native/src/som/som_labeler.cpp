@@ -21,7 +21,7 @@ Positions frame_cloud(const PointFrames& points, Index frame) {
 Labeling som_label(const SkeletonModel& model, const PointFrames& points, const SomParams& params,
                    std::uint64_t seed, const ProgressFn& progress) {
   params.validate();
-  if (points.frames < 1) throw InvalidArgument("the take has no frames");
+  require_points(points);
   if (model.marker_count() < 1) throw InvalidArgument("the skeleton model has no markers");
   const Positions first = frame_cloud(points, 0);
   if (first.rows() == 0)

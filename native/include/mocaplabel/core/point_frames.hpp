@@ -36,4 +36,8 @@ struct PointFrames {
   }
 };
 
+// Throws InvalidArgument when a take gives a labeler nothing to label: no
+// frames, or every sample missing. Both labelers call it first.
+void require_points(const PointFrames& take);
+
 }  // namespace mocaplabel

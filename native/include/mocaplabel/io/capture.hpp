@@ -24,8 +24,14 @@ struct Capture {
   std::string units = "mm";         // length unit of the source file; writers use it ("mm" or "m")
 };
 
+// A sampling rate in Hz that a file may carry: above 0 and at most a megahertz.
+// No optical system samples faster, and past float range a C3D cannot store it.
+constexpr double kMaxRate = 1e6;
+inline bool is_sampling_rate(double rate) { return rate > 0.0 && rate <= kMaxRate; }
+std::string rate_rule();  // the rule, in the words of an error message
+
 // Throws InvalidArgument when the buffers disagree with the counts, the rate
-// is not positive or the up axis is not Y/Z. Writers call it first.
+// is not a sampling rate or the up axis is not Y/Z. Writers call it first.
 void validate(const Capture& capture);
 
 // Metres per unit for "mm", "cm", "m", "in"; 0 for anything else.

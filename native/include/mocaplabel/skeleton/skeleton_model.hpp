@@ -17,8 +17,10 @@ class SkeletonModel {
  public:
   SkeletonModel() = default;
   // rest has one row per marker of the set. Throws InvalidArgument when the
-  // sizes differ or a position is not finite.
+  // sizes differ, a position is not finite, or the markers do not span
+  // kMinExtent (no markers, or all at one point).
   SkeletonModel(MarkerSet markers, Positions rest);
+  static constexpr double kMinExtent = 0.001;  // metres from the markers' mean to the farthest
 
   const MarkerSet& marker_set() const { return markers_; }
   const Positions& rest() const { return rest_; }
