@@ -6,6 +6,7 @@ option(MOCAPLABEL_BUILD_PYTHON "Build the pybind11 module mocaplabel._core" ON)
 option(MOCAPLABEL_BUILD_TESTS "Build the GoogleTest unit tests" ON)
 option(MOCAPLABEL_WERROR "Treat compiler warnings as errors" OFF)
 option(MOCAPLABEL_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(MOCAPLABEL_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer (no recovery)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -13,6 +14,17 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Index checks (mocaplabel/core/checks.hpp, and the standard library's own under
+# _GLIBCXX_ASSERTIONS) where bugs are hunted: debug and sanitized builds.
+add_compile_definitions($<$<CONFIG:Debug>:MOCAPLABEL_BOUNDS_CHECKS>)
+if(MOCAPLABEL_SANITIZE)
+  # Every target, the Python module included: a module loaded into an uninstrumented
+  # Python needs the ASan runtime preloaded (tools/sanitize.py does that).
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(MOCAPLABEL_BOUNDS_CHECKS _GLIBCXX_ASSERTIONS)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -75,6 +87,7 @@ if(MOCAPLABEL_FUZZ)
   # The readers under test live in the core: instrument it for coverage and sanitizers too.
   # -fno-sanitize-recover: undefined behaviour stops the run like a crash, so the fuzzer reports it.
   target_compile_options(mocaplabel_core PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+  target_compile_definitions(mocaplabel_core PRIVATE MOCAPLABEL_BOUNDS_CHECKS)
   file(GLOB MOCAPLABEL_FUZZ_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/native/fuzz/*.cpp)
   foreach(src ${MOCAPLABEL_FUZZ_SOURCES})
     get_filename_component(name ${src} NAME_WE)
