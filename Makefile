@@ -73,7 +73,8 @@ bench-blender: build
 # report. Leaves build-sanitize/bin/mocaplabel, the CLI under the sanitizers.
 SANITIZE_BUILD := build-sanitize
 sanitize: build
-	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOCAPLABEL_SANITIZE=ON \
+	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+	  -DMOCAPLABEL_SANITIZE=ON \
 	  -DPython_EXECUTABLE=$(CURDIR)/$(PYTHON) -Dpybind11_DIR=$$($(PYTHON) -m pybind11 --cmakedir)
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 	$(PYTHON) tools/sanitize.py $(SANITIZE_BUILD)
