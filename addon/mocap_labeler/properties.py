@@ -18,9 +18,6 @@ from bpy.types import PropertyGroup
 from .mocaplabel import _core
 from .mocaplabel.labeling import DEFAULT_METHOD
 
-# Shown first, in the paper's order; any other native parameter follows alphabetically.
-PREFERRED_ORDER = ("epsilon", "sigma", "lpm", "max_iterations", "iterations")
-
 METHOD_ITEMS = (
     ("robust", "Robust", "Tracks fragments and the skeleton frame to frame; copes with gaps and "
      "ghost markers (the default)"),
@@ -37,40 +34,49 @@ def native_defaults(method: str):
     return cls() if cls is not None else None
 
 
+def native_table(params) -> list[dict]:
+    """The native parameter table of a struct (name, type, default, range, help
+    per parameter, in the struct's order), [] without one."""
+    return list(type(params).table()) if params is not None else []
+
+
 def native_fields(params) -> list[str]:
-    """The plain number/flag fields of a native parameter struct, display order."""
-    if params is None:
-        return []
-    names = [n for n in dir(params) if not n.startswith("_")
-             and isinstance(getattr(params, n), (bool, int, float))]
-    first = [n for n in PREFERRED_ORDER if n in names]
-    return first + sorted(n for n in names if n not in first)
+    """The names of a native parameter struct's fields, in the struct's order."""
+    return [row["name"] for row in native_table(params)]
 
 
-def _field_doc(params, name: str) -> str:
-    doc = getattr(type(params), name, None).__doc__ or ""
-    return doc.strip().split("\n")[0][:400]
+def _bounds(row) -> dict:
+    """min/max for a Blender number property: the closed bounds of the native range."""
+    bounds = {}
+    if row["min"] is not None and not row["min_open"]:
+        bounds["min"] = row["min"]
+    if row["max"] is not None and not row["max_open"] and row["max"] != float("inf"):
+        bounds["max"] = row["max"]
+    if row["type"] == "int":
+        bounds = {k: int(v) for k, v in bounds.items()}
+    return bounds
 
 
 def params_group(method: str) -> type:
-    """A PropertyGroup mirroring the method's native parameter struct.
+    """A PropertyGroup mirroring the method's native parameter table.
 
     Built from the compiled module at registration, so the panel always offers
-    exactly the parameters (names, types, defaults, docs) the native code takes,
-    and the values go to ``labeling.make_params`` under the same names.
+    exactly the parameters (names, types, defaults, ranges, help) the native
+    code takes, and the values go to ``labeling.make_params`` under the same names.
     """
     params = native_defaults(method)
     annotations = {}
-    for name in native_fields(params):
-        default = getattr(params, name)
+    for row in native_table(params):
+        name, default = row["name"], row["default"]
         label = name.replace("_", " ").capitalize()
-        doc = _field_doc(params, name)
-        if isinstance(default, bool):
+        doc = f"{row['help'][:1].upper()}{row['help'][1:]} ({row['range']})"[:400]
+        if row["type"] == "bool":
             annotations[name] = BoolProperty(name=label, description=doc, default=default)
-        elif isinstance(default, int):
-            annotations[name] = IntProperty(name=label, description=doc, default=default)
+        elif row["type"] == "int":
+            annotations[name] = IntProperty(name=label, description=doc, default=default, **_bounds(row))
         else:
-            annotations[name] = FloatProperty(name=label, description=doc, default=default, precision=4)
+            annotations[name] = FloatProperty(name=label, description=doc, default=default, precision=4,
+                                              **_bounds(row))
     return type(
         f"MOCAPLABEL_PG_{method}_params",
         (PropertyGroup,),

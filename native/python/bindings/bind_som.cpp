@@ -11,17 +11,10 @@
 #include "mocaplabel/som/grid_search.hpp"
 #include "mocaplabel/som/pca_init.hpp"
 #include "mocaplabel/som/som_labeler.hpp"
+#include "param_bindings.hpp"
 
 namespace mocaplabel::bindings {
 namespace {
-
-std::string repr(const SomParams& p) {
-  std::ostringstream s;
-  s << "SomParams(epsilon=" << p.epsilon << ", sigma=" << p.sigma << ", lpm=" << p.lpm
-    << ", max_iterations=" << p.max_iterations << ", tolerance=" << p.tolerance
-    << ", symmetric_lengths=" << (p.symmetric_lengths ? "True" : "False") << ")";
-  return s.str();
-}
 
 // Rows of a (P, 3) array whose coordinates are all finite.
 Positions present_rows(const FloatArray& cloud) {
@@ -38,30 +31,12 @@ std::vector<double> non_empty(const std::vector<double>& v, const char* what) {
 }  // namespace
 
 void define_som(py::module_& m) {
-  py::class_<SomParams>(m, "SomParams",
-                        "Parameters of the SOM labeler. Defaults: the paper's optimum epsilon 0.049, sigma 0.03 m, "
-                        "lpm 0.4; at most 50 iterations per frame, converged when no neuron moves 1e-4 m or more.")
-      .def(py::init([](double epsilon, double sigma, double lpm, int max_iterations, double tolerance,
-                       bool symmetric_lengths) {
-             return SomParams{epsilon, sigma, lpm, max_iterations, tolerance, symmetric_lengths};
-           }),
-           py::arg("epsilon") = SomParams{}.epsilon, py::arg("sigma") = SomParams{}.sigma,
-           py::arg("lpm") = SomParams{}.lpm, py::arg("max_iterations") = SomParams{}.max_iterations,
-           py::arg("tolerance") = SomParams{}.tolerance, py::arg("symmetric_lengths") = false,
-           "Values are checked when used (som_label raises ValueError on bad ones).")
-      .def_readwrite("epsilon", &SomParams::epsilon, "Learning rate of the winning neuron, in (0, 1].")
-      .def_readwrite("sigma", &SomParams::sigma,
-                     "Neighbourhood width in metres (Eq. 1); also the scale of the label confidence.")
-      .def_readwrite("lpm", &SomParams::lpm, "Learning rate of the other neurons as a multiple of epsilon, [0, 1].")
-      .def_readwrite("max_iterations", &SomParams::max_iterations,
-                     "Cap on adaptation iterations per frame (max_n of the error metric), >= 1.")
-      .def_readwrite("tolerance", &SomParams::tolerance,
-                     "Metres: a frame has converged when no neuron moved this much in one iteration.")
-      .def_readwrite("symmetric_lengths", &SomParams::symmetric_lengths,
-                     "Not in the paper, off by default: the length step moves parent and child half way each, so "
-                     "visible markers drag the neuron of a hidden parent along.")
-      .def("validate", &SomParams::validate, "Raises ValueError naming the first bad value.")
-      .def("__repr__", &repr);
+  py::class_<SomParams> params(m, "SomParams",
+                               "Parameters of the SOM labeler. Defaults: the paper's optimum epsilon 0.049, sigma "
+                               "0.03 m, lpm 0.4; at most 50 iterations per frame, converged when no neuron moves "
+                               "1e-4 m or more.");
+  define_params(params, som_param_table());
+  params.def("validate", &SomParams::validate, "Raises ValueError naming the first bad value.");
 
   m.def(
       "som_label",
@@ -96,7 +71,8 @@ void define_som(py::module_& m) {
       py::arg("model"), py::arg("cloud"),
       "The SOM's initial neurons for one frame: cloud (points, 3) float32 metres, NaN rows ignored. The model's "
       "rest positions and the cloud are centred on their geometric medians, the model's principal axes "
-      "(ordered by extent) mapped onto the cloud's, scaled to the cloud's extents and moved to its median; of the four sign choices that keep the mapping a "
+      "(ordered by extent) mapped onto the cloud's, scaled to the cloud's extents and moved to its median; of the four "
+      "sign choices that keep the mapping a "
       "proper rotation, the best fitting one is kept. Returns (markers, 3) float64 metres. Raises ValueError "
       "when the cloud has no point.");
 
@@ -137,9 +113,9 @@ void define_som(py::module_& m) {
           g = som_grid_search(model, view, non_empty(epsilons, "epsilons"), non_empty(sigmas, "sigmas"),
                               non_empty(lpms, "lpms"), base, seed, fn);
         }
-        const auto shape = std::vector<py::ssize_t>{static_cast<py::ssize_t>(epsilons.size()),
-                                                    static_cast<py::ssize_t>(sigmas.size()),
-                                                    static_cast<py::ssize_t>(lpms.size())};
+        const auto shape =
+            std::vector<py::ssize_t>{static_cast<py::ssize_t>(epsilons.size()), static_cast<py::ssize_t>(sigmas.size()),
+                                     static_cast<py::ssize_t>(lpms.size())};
         const py::tuple best = py::make_tuple(g.best_epsilon, g.best_sigma, g.best_lpm);
         return py::make_tuple(to_numpy(std::move(g.errors), shape), best);
       },

@@ -45,17 +45,19 @@ class Labeling:
 
 # --- som --------------------------------------------------------------------
 class SomParams:
-    """epsilon (winner's learning rate), sigma (neighbourhood, metres; also the
-    confidence scale), lpm (others' rate / epsilon), max_iterations per frame,
-    tolerance (metres of the largest neuron move that counts as converged)."""
-    def __init__(self, epsilon: float = 0.049, sigma: float = 0.03, lpm: float = 0.4,
-                 max_iterations: int = 50, tolerance: float = 1e-4, symmetric_lengths: bool = False) -> None: ...
-    epsilon: float
-    sigma: float
-    lpm: float
-    max_iterations: int
-    tolerance: float
-    symmetric_lengths: bool  # not in the paper: the length step moves parent and child half way each
+    """Parameters of the SOM labeler (SomParams.table() describes each one)."""
+    def __init__(self, *, epsilon: float = 0.049, sigma: float = 0.03, lpm: float = 0.4, max_iterations: int = 50,
+                 tolerance: float = 0.0001, symmetric_lengths: bool = False) -> None: ...
+    # <params SomParams>: checked against SomParams.table() by tests/python/test_params.py
+    epsilon: float  # default 0.049
+    sigma: float  # default 0.03
+    lpm: float  # default 0.4
+    max_iterations: int  # default 50
+    tolerance: float  # default 0.0001
+    symmetric_lengths: bool  # default False
+    # </params>
+    @staticmethod
+    def table() -> list[dict]: ...
     def validate(self) -> None: ...
 
 def som_label(model: SkeletonModel, points: npt.ArrayLike, params: SomParams = ...,
@@ -65,7 +67,8 @@ def som_error(labeling: Labeling, points: npt.ArrayLike,
               max_iterations: int = 50) -> tuple[np.ndarray, float]: ...  # per frame (F,) float64, mean
 def som_grid_search(model: SkeletonModel, points: npt.ArrayLike, epsilons: list[float], sigmas: list[float],
                     lpms: list[float], max_iterations: int = 50, tolerance: float = 1e-4,
-                    symmetric_lengths: bool = False, seed: int = 0, progress: Progress = None) -> tuple[np.ndarray, tuple[float, float, float]]: ...
+                    symmetric_lengths: bool = False, seed: int = 0,
+                    progress: Progress = None) -> tuple[np.ndarray, tuple[float, float, float]]: ...
 
 # --- io ---------------------------------------------------------------------
 # Readers return {"points": (F, C, 3) float32 metres NaN=missing, "residuals": (F, C) float32
@@ -93,28 +96,33 @@ def write_exr(path: str, points: npt.ArrayLike, labels: list[str], rate: float, 
 
 # --- robust -----------------------------------------------------------------
 class RobustParams:
-    """Tunables of the robust labeler; distances are fractions of the template's height."""
-    def __init__(self) -> None: ...
-    keep_positions: bool     # keep (frames, markers, 3) positions (default False)
-    track_gate: float        # bound of the per-track gate around the prediction (0.06)
-    fill_gate: float         # upper bound of the gate around a rigid-fit prediction; init residual scale (0.05)
-    length_tolerance: float  # tolerance on marker-to-marker distances (0.012) ...
-    length_slack: float      # ... plus this share of the distance, x3 across a joint (0.08)
-    confirm_frames: int      # frames a structure-only find must last (10)
-    init_candidates: int     # start frames tried (6)
-    reinit_share: float      # re-initialise below this share of markers labeled (0.5)
-    backward_pass: bool      # second sweep the other way, merged (True)
-    refine_geometry: bool    # measure the subject's geometry between sweeps (True)
-    rigid_fragments: bool    # unlabeled markers take the free fragment that keeps their distances (True)
-    mirror_check: bool       # undo exchanges that mirror a segment, by the template's signs (True)
-    chain_check: bool        # undo stretches of one-marker segments (elbow, wrist) exchanged (True)
-    pair_check: bool         # the same for two (or three rotated) markers of one segment (True)
-    witness_check: bool      # undo a pair's exchange an adjacent segment's marker shows (True)
-    shift_check: bool        # undo labels shifted along a segment onto a free point (True)
-    shape_merge: bool        # where the sweeps differ on a segment, the one fitting its shape far better (True)
-    fragment_vote: bool      # drop coexisting claims, then one label per fragment unless it swapped (True)
-    cut_swaps: bool          # cut fragments where their points show a swap (True)
-    min_confidence: float    # drop labels below this confidence (0.0)
+    """Tunables of the robust labeler; distances are fractions of the template's height
+    (RobustParams.table() describes each one)."""
+    def __init__(self, **params: bool | int | float) -> None: ...
+    # <params RobustParams>: checked against RobustParams.table() by tests/python/test_params.py
+    keep_positions: bool  # default False
+    track_gate: float  # default 0.06
+    fill_gate: float  # default 0.05
+    length_tolerance: float  # default 0.012
+    length_slack: float  # default 0.08
+    confirm_frames: int  # default 10
+    init_candidates: int  # default 6
+    reinit_share: float  # default 0.5
+    backward_pass: bool  # default True
+    refine_geometry: bool  # default True
+    rigid_fragments: bool  # default True
+    mirror_check: bool  # default True
+    chain_check: bool  # default True
+    pair_check: bool  # default True
+    witness_check: bool  # default True
+    shift_check: bool  # default True
+    shape_merge: bool  # default True
+    fragment_vote: bool  # default True
+    cut_swaps: bool  # default True
+    min_confidence: float  # default 0.0
+    # </params>
+    @staticmethod
+    def table() -> list[dict]: ...
 
 def robust_label(model: SkeletonModel, points: npt.ArrayLike, fragments: Optional[npt.ArrayLike],
                  params: RobustParams, up_axis: int = 2, progress: Progress = None) -> Labeling:

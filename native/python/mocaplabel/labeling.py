@@ -28,7 +28,7 @@ def make_params(method: str, overrides: dict | None = None):
         params = _core.RobustParams()
     else:
         raise ValueError(f"unknown method '{method}' (choose from {', '.join(METHODS)})")
-    known = sorted(k for k in dir(params) if not k.startswith("_"))
+    known = [row["name"] for row in type(params).table()]
     for key, value in (overrides or {}).items():
         if key not in known:
             raise ValueError(f"unknown parameter '{key}' for method {method} (known: {', '.join(known)})")
@@ -40,6 +40,15 @@ def make_params(method: str, overrides: dict | None = None):
                 raise ValueError(f"parameter '{key}' needs a {type(default).__name__}, not '{value}'") from None
         setattr(params, key, value)
     return params
+
+
+def params_markdown(method: str) -> str:
+    """The method's parameters as a markdown table, from the native table (the
+    docs carry exactly this; tests/python/test_params.py checks they do)."""
+    rows = ["| parameter | type | default | range | what it does |", "|---|---|---|---|---|"]
+    for row in type(make_params(method)).table():
+        rows.append(f"| `{row['name']}` | {row['type']} | {row['default']!r} | {row['range']} | {row['help']} |")
+    return "\n".join(rows) + "\n"
 
 
 def _parse_like(default, text: str):

@@ -83,8 +83,8 @@ void write_start(const Start& start, const PointFrames& take, double gate, std::
 
 // One sweep: forward from `from` to `to_fwd` and backward from `from` to `to_bwd`
 // (inclusive), starting from the labels already in `out` at `from`.
-void sweep(Tracker& tracker, Index from, Index to_fwd, Index to_bwd, const SweepOutput& out,
-           ProgressReporter& progress, Index& done) {
+void sweep(Tracker& tracker, Index from, Index to_fwd, Index to_bwd, const SweepOutput& out, ProgressReporter& progress,
+           Index& done) {
   tracker.seed(from, +1, out);
   for (Index t = from + 1; t <= to_fwd; ++t) {
     tracker.step(t, +1, out);
@@ -103,10 +103,6 @@ RigidFragmentOptions rigid_options(const RobustParams& params, const BodyModel& 
   rigid.min_frames = std::max<Index>(kRigidMinFrames, 2 * params.confirm_frames);
   rigid.confidence = kRigidConfidence;
   return rigid;
-}
-
-void require(bool ok, const std::string& what) {
-  if (!ok) throw InvalidArgument("RobustParams." + what);
 }
 
 // One piece of the take (see take_pieces): its own start, the first sweep
@@ -168,8 +164,7 @@ void label_piece(const BodyModel& templ, const PointFrames& take, const std::int
   if (params.mirror_check) exchange_mirrored_frames(body, take, labels);
   const double tolerance = params.length_tolerance * body.height();
   if (params.chain_check) exchange_chain_stretches(scaled, take, fragments, labels, tolerance, params.length_slack);
-  if (params.pair_check)
-    exchange_set_stretches(scaled, take, fragments, labels, tolerance, params.length_slack, &body);
+  if (params.pair_check) exchange_set_stretches(scaled, take, fragments, labels, tolerance, params.length_slack, &body);
   if (params.shift_check) undo_label_shifts(scaled, take, fragments, labels, conf, tolerance, params.length_slack);
   // Once more on the final labels: a marker whose label sat on another
   // marker's point over the take (the bicep's point labeled elbow, the
@@ -180,16 +175,7 @@ void label_piece(const BodyModel& templ, const PointFrames& take, const std::int
 
 }  // namespace
 
-void validate(const RobustParams& p) {
-  require(p.track_gate > 0.0 && p.track_gate < 1.0, "track_gate must be in (0, 1) (a fraction of body height)");
-  require(p.fill_gate > 0.0 && p.fill_gate < 1.0, "fill_gate must be in (0, 1) (a fraction of body height)");
-  require(p.length_tolerance > 0.0 && p.length_tolerance < 1.0, "length_tolerance must be in (0, 1)");
-  require(p.length_slack >= 0.0 && p.length_slack < 1.0, "length_slack must be in [0, 1)");
-  require(p.confirm_frames >= 0 && p.confirm_frames <= 100000, "confirm_frames must be in [0, 100000]");
-  require(p.init_candidates >= 1 && p.init_candidates <= 1000, "init_candidates must be in [1, 1000]");
-  require(p.reinit_share > 0.0 && p.reinit_share <= 1.0, "reinit_share must be in (0, 1]");
-  require(p.min_confidence >= 0.0 && p.min_confidence <= 1.0, "min_confidence must be in [0, 1]");
-}
+void validate(const RobustParams& p) { validate_params(p, robust_param_table(), "RobustParams"); }
 
 Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const std::int32_t* fragments,
                       const RobustParams& params, int up_axis, const ProgressFn& progress_fn) {
@@ -205,8 +191,7 @@ Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const
   out.labels.assign(cells, -1);
   out.confidence.assign(cells, 0.0f);
   out.iterations.assign(static_cast<size_t>(take.frames), 0);
-  if (params.keep_positions)
-    out.positions.assign(static_cast<size_t>(take.frames * n_markers * 3), std::nanf(""));
+  if (params.keep_positions) out.positions.assign(static_cast<size_t>(take.frames * n_markers * 3), std::nanf(""));
 
   const Index passes = params.backward_pass ? 2 : 1;
   ProgressReporter progress(progress_fn, take.frames * passes);

@@ -1,27 +1,29 @@
 #include "mocaplabel/som/params.hpp"
 
-#include <cmath>
-#include <string>
-
-#include "mocaplabel/core/errors.hpp"
+#include <limits>
 
 namespace mocaplabel {
-namespace {
 
-void require(bool ok, const char* name, double value, const char* rule) {
-  if (!ok) throw InvalidArgument(std::string("SOM parameter ") + name + " = " + std::to_string(value) + ": " + rule);
+const std::vector<ParamInfo<SomParams>>& som_param_table() {
+  using P = SomParams;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  static const std::vector<ParamInfo<P>> table = {
+      {"epsilon", &P::epsilon, 0, 1, true, false, "learning rate of the winning neuron (Eq. 1)"},
+      {"sigma", &P::sigma, 0, inf, true, true, "neighbourhood width in metres (Eq. 1); also the confidence scale"},
+      {"lpm", &P::lpm, 0, 1, false, false, "learning rate of the other neurons, as a multiple of epsilon"},
+      // The paper leaves the cap open; a bound keeps a frame from running for ever.
+      {"max_iterations", &P::max_iterations, 1, 10000, false, false,
+       "cap on adaptation iterations per frame (max_n of Eq. 2)"},
+      {"tolerance", &P::tolerance, 0, inf, false, true,
+       "metres: a frame has converged when no neuron moved more in an iteration"},
+      // Not in the paper (off by default): visible children drag a hidden parent
+      // along (see preserve_segment_lengths).
+      {"symmetric_lengths", &P::symmetric_lengths, 0, 0, false, false,
+       "the length step moves parent and child half way each instead of the child alone"},
+  };
+  return table;
 }
 
-}  // namespace
-
-void SomParams::validate() const {
-  // !(x > 0) rather than x <= 0, so NaN fails too.
-  require(std::isfinite(epsilon) && epsilon > 0 && epsilon <= 1, "epsilon", epsilon, "must be in (0, 1]");
-  require(std::isfinite(sigma) && sigma > 0, "sigma", sigma, "must be a positive number of metres");
-  require(std::isfinite(lpm) && lpm >= 0 && lpm <= 1, "lpm", lpm, "must be in [0, 1]");
-  require(max_iterations >= 1, "max_iterations", max_iterations, "must be at least 1");
-  require(std::isfinite(tolerance) && tolerance >= 0, "tolerance", tolerance,
-          "must be a non-negative number of metres");
-}
+void SomParams::validate() const { validate_params(*this, som_param_table(), "SomParams"); }
 
 }  // namespace mocaplabel
