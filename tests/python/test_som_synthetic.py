@@ -41,7 +41,7 @@ def test_paper_set_short_occlusions_during_the_tpose_are_labeled_completely():
 
 
 @pytest.mark.xfail(strict=True, reason="the paper's SOM cannot always recover an occluded marker on a moving "
-                   "limb: the length step pins its visible children to its stale neuron (see README, som section)")
+                   "limb: the length step pins its visible children to its stale neuron (see docs/som.md)")
 def test_paper_set_short_occlusions_while_walking_are_labeled_completely():
     # 1 % of the samples hidden in gaps of 1-2 frames (8-17 ms); measured 98.6 %
     # (98-100 % over other seeds): a hidden ankle drags heel and toe along.

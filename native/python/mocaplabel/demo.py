@@ -25,7 +25,7 @@ SECONDS = 4.0    # half a second of T-pose, then walking
 METHODS = [
     ("robust", "robust", {}),
     ("som", "som", {}),
-    ("som sym", "som", {"symmetric_lengths": True}),  # not the paper's length step: see README
+    ("som sym", "som", {"symmetric_lengths": True}),  # not the paper's length step: see docs/som.md
 ]
 
 
