@@ -19,7 +19,7 @@ APT_PACKAGES := cmake g++ make libeigen3-dev libopenexr-dev libgtest-dev \
                 libx11-6 libxi6 libxrender1 libxxf86vm1 libxfixes3 libxkbcommon0 libsm6 libgl1
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps build test test-cpp test-python test-blender demo bench bench-blender fixtures fuzz sanitize clean
+.PHONY: all deps build test lint test-cpp test-python test-blender demo bench bench-blender fixtures fuzz sanitize clean
 
 all: build
 
@@ -41,7 +41,14 @@ build: deps
 addon: build
 	$(PYTHON) build_addon.py
 
-test: build test-cpp test-python test-blender
+test: build lint test-cpp test-python test-blender
+
+# Style, by the pinned linters of the test extras: ruff (pyproject.toml) on the Python,
+# clang-format (.clang-format) on the C++.
+CPP_SOURCES = $(shell git ls-files 'native/*.cpp' 'native/*.hpp' 'tests/cpp/*.cpp' 'tests/cpp/*.hpp')
+lint: build
+	.venv/bin/ruff check .
+	.venv/bin/clang-format --dry-run --Werror $(CPP_SOURCES)
 
 test-cpp:
 	cd $(NATIVE_BUILD) && ctest --output-on-failure --no-tests=error -j $(JOBS)

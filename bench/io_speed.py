@@ -29,11 +29,13 @@ def main():
         print(f"no shared data at {DATA}: nothing to measure")
         return 0
     files = sorted(DATA.glob("*/*.c3d")) + sorted(DATA.glob("*/*.trc"))
-    print(f"{'file':58} {'samples':>8} {'read ms':>8} " + " ".join(f"{'w ' + e:>7} {'r ' + e:>7}" for e in ("c3d", "trc", "pc2", "exr")))
+    formats = ("c3d", "trc", "pc2", "exr")
+    print(f"{'file':58} {'samples':>8} {'read ms':>8} " + " ".join(f"{'w ' + e:>7} {'r ' + e:>7}" for e in formats))
     with tempfile.TemporaryDirectory() as tmp:
         for path in files:
             cap = read_capture(path)
-            row = f"{path.name[:58]:58} {cap.frames * cap.columns:8d} {1000 * best_of(3, lambda: read_capture(path)):8.2f}"
+            read_ms = 1000 * best_of(3, lambda: read_capture(path))
+            row = f"{path.name[:58]:58} {cap.frames * cap.columns:8d} {read_ms:8.2f}"
             for ext in ("c3d", "trc", "pc2", "exr"):
                 out = os.path.join(tmp, "out." + ext)
                 w = best_of(3, lambda: write_capture(out, cap))

@@ -83,7 +83,7 @@ class _Worker:
 
 
 class MOCAPLABEL_OT_label(bpy.types.Operator):
-    """Label the unlabeled markers of the source against the template and write labeled empties and an animated armature (Esc cancels)"""
+    """Label the unlabeled markers of the source against the template and write labeled empties and an animated armature (Esc cancels)"""  # noqa: E501 (Blender's tooltip is the docstring's one line)
 
     bl_idname = "mocaplabel.label"
     bl_label = "Label Markers"

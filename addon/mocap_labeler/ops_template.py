@@ -11,7 +11,7 @@ from .modes import object_mode
 
 
 class MOCAPLABEL_OT_create_marker_template(bpy.types.Operator):
-    """Parent each labeled marker of the source (at the current frame) to the nearest bone of the template rig, making the rig a labeling template; edit the result freely"""
+    """Parent each labeled marker of the source (at the current frame) to the nearest bone of the template rig, making the rig a labeling template; edit the result freely"""  # noqa: E501 (Blender's tooltip is the docstring's one line)
 
     bl_idname = "mocaplabel.create_marker_template"
     bl_label = "Create Marker Template"
@@ -40,7 +40,7 @@ class MOCAPLABEL_OT_create_marker_template(bpy.types.Operator):
 
 
 class MOCAPLABEL_OT_create_rig_from_markers(bpy.types.Operator):
-    """Build a new armature from the labeled markers of the source at the current frame: one bone per segment of the marker set, joints between the marker clusters"""
+    """Build a new armature from the labeled markers of the source at the current frame: one bone per segment of the marker set, joints between the marker clusters"""  # noqa: E501 (Blender's tooltip is the docstring's one line)
 
     bl_idname = "mocaplabel.create_rig_from_markers"
     bl_label = "Create Rig from Markers"

@@ -16,7 +16,8 @@ Keys are read in bulk; the scene is evaluated (one frame_set per sample time,
 one batched read per time) only where keys alone cannot give positions:
 moving parents, constraints, drivers, NLA, F-curve modifiers, non-default
 Mesh Cache settings. A static parent (an importer's axis-conversion root) is
-applied as a fixed matrix, and such a container is not itself a trajectory. Rows are the capture's own sample times (SourceInfo.times), never
+applied as a fixed matrix, and such a container is not itself a trajectory. Rows are the capture's own sample
+times (SourceInfo.times), never
 resampled.
 """
 
@@ -121,7 +122,8 @@ def capture_from_source(source, scene) -> tuple[Capture, SourceInfo]:
         if caches:
             return _read_mesh_cache(source, caches[0], scene, fps)
         raise ValueError(f"the mesh '{source.name}' has no Mesh Cache modifier, so it holds no point animation")
-    raise ValueError(f"'{source.name}' is a {source.type.lower()}: choose empties, an imported C3D armature or a point-cache mesh")
+    raise ValueError(f"'{source.name}' is a {source.type.lower()}: choose empties, an imported C3D armature "
+                     "or a point-cache mesh")
 
 
 # --- shared helpers ---------------------------------------------------------------------------

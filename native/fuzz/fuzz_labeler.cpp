@@ -36,7 +36,8 @@ struct Bytes {
   float coordinate() {
     const std::uint8_t kind = u8();
     if (kind == 255) return std::numeric_limits<float>::quiet_NaN();
-    if (kind == 254) return (u8() & 1) ? std::numeric_limits<float>::infinity() : -std::numeric_limits<float>::infinity();
+    if (kind == 254)
+      return (u8() & 1) ? std::numeric_limits<float>::infinity() : -std::numeric_limits<float>::infinity();
     if (kind == 253) return 1e30f;
     if (kind == 252) return 0.0f;
     const auto raw = static_cast<std::int16_t>(static_cast<std::uint16_t>(u8() | (u8() << 8)));

@@ -45,7 +45,7 @@ def scene_digest() -> dict:
 
 
 def assert_digests_equal(a, b, where=""):
-    assert type(a) == type(b), where
+    assert type(a) is type(b), where
     if isinstance(a, dict):
         assert sorted(a) == sorted(b), f"{where}: {sorted(set(a) ^ set(b))}"
         for k in a:

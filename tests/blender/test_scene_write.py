@@ -170,7 +170,8 @@ def test_armature_writer_refuses_a_rig_without_the_segments():
         scene_write.write_armature_animation(scene, other, model, labeled_take(4),
                                              make_fixtures.sample_times(100.0), "Bad")
     with pytest.raises(ValueError, match="times are needed"):
-        scene_write.write_armature_animation(scene, rig, model, np.zeros((2, len(model.marker_set.marker_names), 3)), None, "Bad")
+        positions = np.zeros((2, len(model.marker_set.marker_names), 3))
+        scene_write.write_armature_animation(scene, rig, model, positions, None, "Bad")
 
 
 def test_real_capture_round_trips_through_empties(empty_scene):

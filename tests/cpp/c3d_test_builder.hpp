@@ -69,8 +69,8 @@ class Builder {
 
   // points: frames x n x 4 values (x, y, z, residual word) in file units;
   // analog: words per frame to put after the points (value 7 each).
-  std::vector<std::uint8_t> build(int n, int frames, float scale, float rate,
-                                  const std::vector<float>& points, int analog_words = 0) const {
+  std::vector<std::uint8_t> build(int n, int frames, float scale, float rate, const std::vector<float>& points,
+                                  int analog_words = 0) const {
     std::vector<std::uint8_t> params{1, 0x50, 1, static_cast<std::uint8_t>(p_)};
     params.insert(params.end(), entries_.begin(), entries_.end());
     params.resize(512, 0);

@@ -56,15 +56,34 @@ Take figure_take(const SkeletonModel& model, Index frames, Index extra_slots, st
 
 // Every damage the labelers must survive, by number.
 enum Damage {
-  kNone, kGhostCloud, kEmptyFrames, kOneCoordinateNan, kInfinite, kHuge, kNegativeIds, kHugeIds, kSparseIds,
-  kIdTwiceInAFrame, kAllAtOnePoint, kOnePoint, kDamageCount
+  kNone,
+  kGhostCloud,
+  kEmptyFrames,
+  kOneCoordinateNan,
+  kInfinite,
+  kHuge,
+  kNegativeIds,
+  kHugeIds,
+  kSparseIds,
+  kIdTwiceInAFrame,
+  kAllAtOnePoint,
+  kOnePoint,
+  kDamageCount
 };
 
 const char* damage_name(int d) {
-  static const char* names[] = {"none", "ghost cloud (10x markers)", "empty frames", "one coordinate NaN",
-                                "infinite coordinates", "1e30 coordinates", "negative fragment ids",
-                                "huge fragment ids", "sparse fragment ids", "an id twice in a frame",
-                                "every point at one position", "one point"};
+  static const char* names[] = {"none",
+                                "ghost cloud (10x markers)",
+                                "empty frames",
+                                "one coordinate NaN",
+                                "infinite coordinates",
+                                "1e30 coordinates",
+                                "negative fragment ids",
+                                "huge fragment ids",
+                                "sparse fragment ids",
+                                "an id twice in a frame",
+                                "every point at one position",
+                                "one point"};
   return names[d];
 }
 
@@ -88,7 +107,8 @@ Take damaged_take(const SkeletonModel& model, Index frames, int damage, std::mt1
           if (slot(rng) == s) p[1] = kNan;
           break;
         case kInfinite:
-          if (slot(rng) == s) p[2] = (f % 2) ? std::numeric_limits<float>::infinity() : -std::numeric_limits<float>::infinity();
+          if (slot(rng) == s)
+            p[2] = (f % 2) ? std::numeric_limits<float>::infinity() : -std::numeric_limits<float>::infinity();
           break;
         case kHuge:
           if (slot(rng) == s) p[0] = 1e30f;
@@ -136,7 +156,8 @@ void expect_well_formed(const Labeling& out, const SkeletonModel& model, const T
       const std::int32_t l = out.labels[c];
       ASSERT_TRUE(l >= -1 && l < model.marker_count()) << what << ": label " << l << " at " << f << "," << s;
       if (!view.present(f, s)) ASSERT_EQ(l, -1) << what << ": a label on no point at " << f << "," << s;
-      ASSERT_TRUE(out.confidence[c] >= 0.0f && out.confidence[c] <= 1.0f) << what << ": confidence " << out.confidence[c];
+      ASSERT_TRUE(out.confidence[c] >= 0.0f && out.confidence[c] <= 1.0f)
+          << what << ": confidence " << out.confidence[c];
     }
 }
 
@@ -153,8 +174,8 @@ void expect_labeling_or_invalid(Run run, const SkeletonModel& model, const Take&
 void both_methods(const SkeletonModel& model, const Take& take, const std::string& what,
                   const robust::RobustParams& rp = {}, const SomParams& sp = {}) {
   const PointFrames view = take.view();
-  expect_labeling_or_invalid([&] { return robust::robust_label(model, view, take.fragments.data(), rp, 2, {}); },
-                             model, take, "robust, " + what);
+  expect_labeling_or_invalid([&] { return robust::robust_label(model, view, take.fragments.data(), rp, 2, {}); }, model,
+                             take, "robust, " + what);
   expect_labeling_or_invalid([&] { return robust::robust_label(model, view, nullptr, rp, 2, {}); }, model, take,
                              "robust without fragments, " + what);
   expect_labeling_or_invalid([&] { return som_label(model, view, sp, 7); }, model, take, "som, " + what);

@@ -9,8 +9,8 @@
 #include <random>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "mocaplabel/robust/body_model.hpp"
 #include "mocaplabel/robust/chain_check.hpp"
@@ -27,8 +27,8 @@ SkeletonModel arm_model() {
                 {0, 0, 0, 1, 2});
   Positions rest(kMarkers, 3);
   rest << 0.2, 0.0, 1.4, -0.2, 0.0, 1.4, 0.0, 0.1, 1.6,  // trunk
-      0.22, 0.0, 1.1,                                     // elbow
-      0.24, 0.0, 0.85;                                    // wrist
+      0.22, 0.0, 1.1,  // elbow
+      0.24, 0.0, 0.85;  // wrist
   return SkeletonModel(set, rest);
 }
 
@@ -45,7 +45,8 @@ std::vector<float> arm_take(const SkeletonModel& model, std::mt19937& rng) {
     const Eigen::Vector3d shift(place(rng), place(rng), 0.0);
     Eigen::MatrixX3d x(kMarkers, 3);
     for (int r = 0; r < 3; ++r) x.row(r) = (turn * rest.row(r).transpose() + shift).transpose();
-    const Eigen::Vector3d down = Eigen::AngleAxisd(angle(rng) / 3.0, Eigen::Vector3d::UnitX()) * -Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d down =
+        Eigen::AngleAxisd(angle(rng) / 3.0, Eigen::Vector3d::UnitX()) * -Eigen::Vector3d::UnitZ();
     const Eigen::Vector3d elbow = x.row(0).transpose() + upper * down;
     const Eigen::Vector3d fore_dir = Eigen::AngleAxisd(bend(rng), Eigen::Vector3d::UnitY()) * down;
     x.row(kElbow) = elbow.transpose();
@@ -220,7 +221,8 @@ TEST(RobustChainCheck, AStretchOverMostOfTheTakeIsLeftToTheTakeLevelChecks) {
   // Frames 0-33 (34 of 60) are one stretch, frames 35-59 another: the first
   // is over half the take, the second is not.
   EXPECT_EQ(exchange_set_stretches(body, take, nullptr, t.labels.data(), 0.02, 0.08), 1);
-  for (int f = 0; f < 34; ++f) EXPECT_EQ(t.labels[static_cast<size_t>(f * 4 + 1)], before[static_cast<size_t>(f * 4 + 1)]);
+  for (int f = 0; f < 34; ++f)
+    EXPECT_EQ(t.labels[static_cast<size_t>(f * 4 + 1)], before[static_cast<size_t>(f * 4 + 1)]);
   for (int f = 35; f < kFrames; ++f) EXPECT_EQ(t.labels[static_cast<size_t>(f * 4 + 1)], 1);
 }
 
@@ -234,7 +236,7 @@ TEST(RobustChainCheck, ASteadyJointDistanceCountsInTheSumsWhenMeasured) {
   MarkerSet set("leg", {"shank", "foot"}, {-1, 0}, {"s1", "s2", "s3", "b1", "b2"}, {0, 0, 0, 1, 1});
   Positions rest(5, 3);
   rest << 0.0, 0.0, 0.5, 0.1, 0.0, 0.45, 0.0, 0.05, 0.12,  // shank
-      0.1, 0.0, 0.0, -0.05, 0.12, 0.0;                      // foot
+      0.1, 0.0, 0.0, -0.05, 0.12, 0.0;  // foot
   const SkeletonModel model(set, rest);
   const BodyModel body(model);
   const int foot = body.fit_set_of_marker()[3];

@@ -10,8 +10,8 @@
 #include <utility>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "mocaplabel/robust/body_model.hpp"
 #include "mocaplabel/robust/chirality_check.hpp"
@@ -121,7 +121,8 @@ TEST(RobustChirality, FramesWithAMirroredPairAreRepairedOthersKept) {
   std::vector<std::int32_t> labels = x.right_labels();
   EXPECT_EQ(exchange_mirrored_frames(x.body, x.take, labels.data()), 0);
   // The symmetric pelvis mirrored in frames 10..19 and the two-marker arm in 25..29.
-  for (int f = 10; f < 20; ++f) std::swap(labels[static_cast<size_t>(f * x.markers)], labels[static_cast<size_t>(f * x.markers + 1)]);
+  for (int f = 10; f < 20; ++f)
+    std::swap(labels[static_cast<size_t>(f * x.markers)], labels[static_cast<size_t>(f * x.markers + 1)]);
   for (int f = 25; f < 30; ++f)
     std::swap(labels[static_cast<size_t>(f * x.markers + 15)], labels[static_cast<size_t>(f * x.markers + 16)]);
   EXPECT_EQ(exchange_mirrored_frames(x.body, x.take, labels.data()), 15);

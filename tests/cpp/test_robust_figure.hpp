@@ -24,12 +24,12 @@ inline SkeletonModel figure() {
                 {0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4, 4, 5, 5, 6, 6});
   Positions rest(19, 3);
   rest << 0.12, 0.08, 1.0, -0.12, 0.08, 1.0, 0.0, -0.1, 1.05,  // pelvis
-      0.0, 0.1, 1.35, 0.18, -0.02, 1.45, -0.18, -0.02, 1.45,     // torso
-      0.07, 0.05, 1.7, -0.07, 0.05, 1.7, 0.0, -0.02, 1.8,        // head
-      -0.1, 0.06, 0.8, -0.14, 0.0, 0.6, -0.1, -0.06, 0.45,       // thigh_l
-      0.1, 0.06, 0.8, 0.14, 0.0, 0.62, 0.1, -0.05, 0.42,         // thigh_r
-      -0.25, 0.0, 1.25, -0.28, 0.04, 1.0,                        // arm_l
-      0.25, 0.0, 1.25, 0.28, 0.04, 1.0;                          // arm_r
+      0.0, 0.1, 1.35, 0.18, -0.02, 1.45, -0.18, -0.02, 1.45,  // torso
+      0.07, 0.05, 1.7, -0.07, 0.05, 1.7, 0.0, -0.02, 1.8,  // head
+      -0.1, 0.06, 0.8, -0.14, 0.0, 0.6, -0.1, -0.06, 0.45,  // thigh_l
+      0.1, 0.06, 0.8, 0.14, 0.0, 0.62, 0.1, -0.05, 0.42,  // thigh_r
+      -0.25, 0.0, 1.25, -0.28, 0.04, 1.0,  // arm_l
+      0.25, 0.0, 1.25, 0.28, 0.04, 1.0;  // arm_r
   return SkeletonModel(set, rest);
 }
 
@@ -37,8 +37,7 @@ inline SkeletonModel figure() {
 // angle, moved in the ground plane by up to `place` metres, and `sigma`
 // metres of noise on every coordinate (rows as in rest; the draws: angle,
 // x, y, then the noise row by row).
-inline Eigen::MatrixX3d random_rigid_pose(const Eigen::MatrixX3d& rest, std::mt19937& rng, double sigma,
-                                          double place) {
+inline Eigen::MatrixX3d random_rigid_pose(const Eigen::MatrixX3d& rest, std::mt19937& rng, double sigma, double place) {
   std::uniform_real_distribution<double> angle(-3.14159, 3.14159), offset(-place, place);
   std::normal_distribution<double> noise(0.0, sigma);
   const Eigen::Matrix3d turn = Eigen::AngleAxisd(angle(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();

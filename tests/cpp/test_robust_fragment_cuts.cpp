@@ -69,7 +69,8 @@ std::vector<Index> cut_frames(const Take& take, const std::vector<std::int32_t>&
     bool cut = false;
     for (Index s = 0; s < take.points; ++s)
       for (Index r = 0; r < take.points; ++r) {
-        const size_t now = static_cast<size_t>(f * take.points + s), before = static_cast<size_t>((f - 1) * take.points + r);
+        const size_t now = static_cast<size_t>(f * take.points + s),
+                     before = static_cast<size_t>((f - 1) * take.points + r);
         if (take.ids[now] == take.ids[before] && pieces[now] != pieces[before]) cut = true;
       }
     if (cut) out.push_back(f);
@@ -102,8 +103,8 @@ TEST(RobustFragmentCuts, NoCutWhereTwoMarkersCrossCloseWithoutSwapping) {
 
 TEST(RobustFragmentCuts, CutsBothFragmentsExactlyWhereTheySwapped) {
   Take take = make_take(ring(), 0.002, 3);
-  swap_ids(take, 40, 1, 2);   // neighbours on the fast ring, 3 cm apart
-  swap_ids(take, 90, 7, 8);   // on the slow one
+  swap_ids(take, 40, 1, 2);  // neighbours on the fast ring, 3 cm apart
+  swap_ids(take, 90, 7, 8);  // on the slow one
   swap_ids(take, 100, 2, 3);  // a fragment swapped twice
   const auto pieces = cut_swapped_fragments(take.view(), take.ids.data());
   EXPECT_EQ(cut_frames(take, pieces), (std::vector<Index>{40, 90, 100}));

@@ -6,8 +6,8 @@
 #include <utility>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "mocaplabel/robust/body_model.hpp"
 #include "mocaplabel/robust/initialisation.hpp"
@@ -90,7 +90,8 @@ TEST(RobustInitialisation, LabelsLimbsOfAnotherBuild) {
     const Eigen::MatrixX3d points = (subject * r.transpose()).rowwise() + Eigen::RowVector3d(1.0, 2.0, 0.0);
     const InitResult res = initialise_frame(body, points, up, 0.05 * body.height());
     for (int m = 0; m < 19; ++m)
-      EXPECT_EQ(res.point_of_marker[static_cast<size_t>(m)], m) << model.marker_set().marker_names()[static_cast<size_t>(m)] << " at " << deg;
+      EXPECT_EQ(res.point_of_marker[static_cast<size_t>(m)], m)
+          << model.marker_set().marker_names()[static_cast<size_t>(m)] << " at " << deg;
   }
 }
 

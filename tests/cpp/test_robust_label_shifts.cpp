@@ -6,8 +6,8 @@
 #include <random>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "mocaplabel/robust/body_model.hpp"
 #include "mocaplabel/robust/label_shifts.hpp"

@@ -1,8 +1,8 @@
 // Kabsch / Umeyama recovers a known pose from noiseless and noisy points.
 #include <random>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "mocaplabel/robust/rigid_fit.hpp"
 

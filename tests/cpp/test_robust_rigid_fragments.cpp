@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "mocaplabel/robust/body_model.hpp"
 #include "mocaplabel/robust/rigid_fragments.hpp"
@@ -26,8 +26,8 @@ SkeletonModel leg(double back_lift = 0.0) {
                 {0, 0, 0, 1, 1, 2, 2});
   Positions rest(kMarkers, 3);
   rest << 0.1, 0.05, 1.0, -0.1, 0.05, 1.0, 0.0, -0.1, 1.05,  // pelvis
-      0.1, 0.03, 0.6, 0.12, 0.0, 0.1,                         // shank
-      0.1, -0.07, 0.05, 0.1, 0.15, 0.03;                      // foot
+      0.1, 0.03, 0.6, 0.12, 0.0, 0.1,  // shank
+      0.1, -0.07, 0.05, 0.1, 0.15, 0.03;  // foot
   rest(p3, 2) += back_lift;
   return SkeletonModel(set, rest);
 }
@@ -51,8 +51,10 @@ Take walking(const SkeletonModel& model, double swing = 0.6) {
   const Eigen::Vector3d hip = model.rest().row(p1).transpose();
   for (Index f = 0; f < kFrames; ++f) {
     const double phase = 0.1 * static_cast<double>(f);
-    const Eigen::Matrix3d bend = Eigen::AngleAxisd(swing * std::sin(phase), Eigen::Vector3d::UnitX()).toRotationMatrix();
-    const Eigen::Matrix3d turn = Eigen::AngleAxisd(0.01 * static_cast<double>(f), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Matrix3d bend =
+        Eigen::AngleAxisd(swing * std::sin(phase), Eigen::Vector3d::UnitX()).toRotationMatrix();
+    const Eigen::Matrix3d turn =
+        Eigen::AngleAxisd(0.01 * static_cast<double>(f), Eigen::Vector3d::UnitZ()).toRotationMatrix();
     const Eigen::Vector3d walk(0.0, 0.02 * static_cast<double>(f), 0.0);
     for (int m = 0; m < kMarkers; ++m) {
       Eigen::Vector3d x = model.rest().row(m).transpose();
@@ -160,8 +162,8 @@ TEST(RobustRigidFragments, AFragmentGoesToTheUnlabeledMarkerThatFitsItClosest) {
                 {0, 0, 0, 1, 1, 2});
   Positions rest(6, 3);
   rest << 0.1, 0.05, 1.0, -0.1, 0.05, 1.0, 0.08, -0.1, 0.95,  // pelvis
-      0.09, -0.08, 0.6, 0.1, 0.0, 0.1,                         // shank
-      0.0, 0.0, 0.0;                                           // tail, below
+      0.09, -0.08, 0.6, 0.1, 0.0, 0.1,  // shank
+      0.0, 0.0, 0.0;  // tail, below
   const Eigen::RowVector3d p2_to_p3 = rest.row(2) - rest.row(1);
   rest.row(5) = rest.row(1) + Eigen::RowVector3d(-1.3 * p2_to_p3.norm(), 0.0, 0.0);
   const SkeletonModel model(set, rest);

@@ -6,8 +6,8 @@
 #include <random>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "mocaplabel/robust/body_model.hpp"
 #include "mocaplabel/robust/shape_merge.hpp"
@@ -58,15 +58,13 @@ struct TwoSweeps {
   void exchange(std::vector<std::int32_t>& labels, int i, int j, int from, int to) {
     for (int f = from; f < to; ++f) std::swap(labels[cell(f, i)], labels[cell(f, j)]);
   }
-  long run() {
-    return prefer_sweep_by_shape(body, take, a.data(), conf_a.data(), b.data(), conf_b.data(), 0.002);
-  }
+  long run() { return prefer_sweep_by_shape(body, take, a.data(), conf_a.data(), b.data(), conf_b.data(), 0.002); }
 };
 
 TEST(RobustShapeMerge, TheSweepWhoseLabelsFitTheShapeWins) {
   TwoSweeps x;
   x.exchange(x.b, 9, 10, 10, 20);  // tl1/tl2 exchanged by the second sweep in frames 10..19
-  x.exchange(x.a, 6, 8, 22, 25);   // h1/h3 exchanged by the first sweep in frames 22..24
+  x.exchange(x.a, 6, 8, 22, 25);  // h1/h3 exchanged by the first sweep in frames 22..24
   EXPECT_EQ(x.run(), 13);
   for (int f = 0; f < kFrames; ++f)
     for (int s = 0; s < x.markers; ++s) {
@@ -80,7 +78,7 @@ TEST(RobustShapeMerge, TheSweepWhoseLabelsFitTheShapeWins) {
 TEST(RobustShapeMerge, NoDecisionWithoutTheSameMarkersOrAClearFit) {
   TwoSweeps x;
   for (int f = 0; f < kFrames; ++f) x.b[x.cell(f, 12)] = -1;  // tr1 unlabeled by the second sweep
-  x.exchange(x.b, 13, 14, 0, kFrames);                     // and tr2/tr3 exchanged: not comparable
+  x.exchange(x.b, 13, 14, 0, kFrames);  // and tr2/tr3 exchanged: not comparable
   EXPECT_EQ(x.run(), 0);
   for (float c : x.conf_a) EXPECT_EQ(c, 0.9f);
   for (float c : x.conf_b) EXPECT_EQ(c, 0.9f);

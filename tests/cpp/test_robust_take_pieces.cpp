@@ -14,7 +14,9 @@ std::vector<float> take_with(const std::vector<int>& counts, Index slots) {
   std::vector<float> xyz(counts.size() * static_cast<size_t>(slots) * 3, std::nanf(""));
   for (size_t f = 0; f < counts.size(); ++f)
     for (int s = 0; s < counts[f]; ++s)
-      for (int k = 0; k < 3; ++k) xyz[(f * static_cast<size_t>(slots) + static_cast<size_t>(s)) * 3 + static_cast<size_t>(k)] = 0.1f * static_cast<float>(s + k);
+      for (int k = 0; k < 3; ++k)
+        xyz[(f * static_cast<size_t>(slots) + static_cast<size_t>(s)) * 3 + static_cast<size_t>(k)] =
+            0.1f * static_cast<float>(s + k);
   return xyz;
 }
 

@@ -11,8 +11,8 @@
 #include <utility>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "mocaplabel/robust/body_model.hpp"
 #include "mocaplabel/robust/witness_check.hpp"
@@ -32,8 +32,8 @@ SkeletonModel forearm_model(const Eigen::Vector3d& elbow_offset) {
   Positions rest(kMarkers, 3);
   const Eigen::Vector3d elbow = kJoint + elbow_offset;
   rest << 0.2, 0.0, 1.4, -0.2, 0.0, 1.4, 0.0, 0.1, 1.6,  // trunk
-      elbow.x(), elbow.y(), elbow.z(),                  // upper arm
-      0.20, 0.03, 0.85, 0.26, -0.03, 0.87;              // forearm: 1.7 cm nearer the joint laterally
+      elbow.x(), elbow.y(), elbow.z(),  // upper arm
+      0.20, 0.03, 0.85, 0.26, -0.03, 0.87;  // forearm: 1.7 cm nearer the joint laterally
   return SkeletonModel(set, rest);
 }
 
@@ -84,8 +84,8 @@ struct Labels {
       }
     }
     labels = right;
-    for (int f = from; f < to; ++f) std::swap(labels[static_cast<size_t>(f * kMarkers + kMed)],
-                                              labels[static_cast<size_t>(f * kMarkers + kLat)]);
+    for (int f = from; f < to; ++f)
+      std::swap(labels[static_cast<size_t>(f * kMarkers + kMed)], labels[static_cast<size_t>(f * kMarkers + kLat)]);
   }
 };
 

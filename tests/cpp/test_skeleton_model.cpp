@@ -13,8 +13,8 @@ SkeletonModel leg_model() {
                 {0, 0, 1, 1, 2, 2});
   Positions rest(6, 3);
   rest << 0, 0, 1.0, 0.2, 0, 1.0,  // pelvis
-      0, 0, 0.6, 0.1, 0, 0.8,      // thigh: T2 is nearer the pelvis
-      0, 0, 0.2, 0, 0.1, 0.4;      // shank: S2 is nearer the thigh
+      0, 0, 0.6, 0.1, 0, 0.8,  // thigh: T2 is nearer the pelvis
+      0, 0, 0.2, 0, 0.1, 0.4;  // shank: S2 is nearer the thigh
   return SkeletonModel(set, rest);
 }
 
@@ -25,9 +25,9 @@ TEST(SkeletonModel, TreeFollowsSegmentsAndNearestMarkers) {
   const auto& parent = model.marker_parents();
   EXPECT_EQ(parent[0], -1);  // root anchor of the root segment
   EXPECT_EQ(parent[1], 0);
-  EXPECT_EQ(parent[3], 0);   // thigh anchor T2 hangs from the nearest pelvis marker P1
+  EXPECT_EQ(parent[3], 0);  // thigh anchor T2 hangs from the nearest pelvis marker P1
   EXPECT_EQ(parent[2], 3);
-  EXPECT_EQ(parent[5], 2);   // shank anchor S2 hangs from T1 (nearest to it)
+  EXPECT_EQ(parent[5], 2);  // shank anchor S2 hangs from T1 (nearest to it)
   EXPECT_EQ(parent[4], 5);
   EXPECT_NEAR(model.rest_lengths()[1], 0.2, 1e-12);
   EXPECT_DOUBLE_EQ(model.rest_lengths()[0], 0.0);

@@ -104,7 +104,10 @@ TEST(SomLabeler, ProgressCanCancel) {
   const SkeletonModel model = som_test::figure();
   const Take take = moving_copy(model, 4, 0, 7);
   int calls = 0;
-  ProgressFn stop_at_two = [&](std::int64_t done, std::int64_t) { ++calls; return done < 2; };
+  ProgressFn stop_at_two = [&](std::int64_t done, std::int64_t) {
+    ++calls;
+    return done < 2;
+  };
   EXPECT_THROW(som_label(model, take.view(), SomParams{}, 0, stop_at_two), Cancelled);
   EXPECT_EQ(calls, 3);  // 0, 1, 2
 }

@@ -8,14 +8,20 @@ using mocaplabel::io::utf8_text;
 
 TEST(TextEncoding, ValidUtf8IsKeptAsItIs) {
   EXPECT_EQ(utf8_text("LASI"), "LASI");
-  EXPECT_EQ(utf8_text("R.Kn\xC3\xA4" "e"), "R.Kn\xC3\xA4" "e");  // an umlaut, already UTF-8
-  EXPECT_EQ(utf8_text("\xE2\x82\xAC"), "\xE2\x82\xAC");            // the euro sign, three bytes
+  EXPECT_EQ(utf8_text("R.Kn\xC3\xA4"
+                      "e"),
+            "R.Kn\xC3\xA4"
+            "e");  // an umlaut, already UTF-8
+  EXPECT_EQ(utf8_text("\xE2\x82\xAC"), "\xE2\x82\xAC");  // the euro sign, three bytes
 }
 
 TEST(TextEncoding, OtherBytesAreReadAsLatin1) {
-  EXPECT_EQ(utf8_text("Kn\xE4" "e"), "Kn\xC3\xA4" "e");  // Latin-1 a-umlaut
-  EXPECT_EQ(utf8_text("\x9D"), "\xC2\x9D");               // a lone continuation byte
-  EXPECT_EQ(utf8_text("ab\xC3"), "ab\xC3\x83");           // a sequence cut off at the end
+  EXPECT_EQ(utf8_text("Kn\xE4"
+                      "e"),
+            "Kn\xC3\xA4"
+            "e");  // Latin-1 a-umlaut
+  EXPECT_EQ(utf8_text("\x9D"), "\xC2\x9D");  // a lone continuation byte
+  EXPECT_EQ(utf8_text("ab\xC3"), "ab\xC3\x83");  // a sequence cut off at the end
 }
 
 TEST(TextEncoding, RejectsOverlongSurrogateAndOutOfRangeForms) {

@@ -46,7 +46,8 @@ def test_trc_coordinate_that_is_no_position(tmp_path, value, problem):
     fields[3] = value  # the first marker's Y
     lines[row] = "\t".join(fields)
     bad = write_lines(tmp_path / "coord.trc", lines)
-    with pytest.raises(mocaplabel.FileFormatError, match=rf"coord\.trc.*line {row + 1}, marker M0 Y: '{value}' {problem}"):
+    where = rf"coord\.trc.*line {row + 1}, marker M0 Y: '{value}' {problem}"
+    with pytest.raises(mocaplabel.FileFormatError, match=where):
         read_capture(bad)
 
 

@@ -75,7 +75,8 @@ def test_random_corruption_never_crashes(tmp_path):
 
 
 def test_trc_impossible_marker_count(tmp_path):
-    text = "PathFileType\t4\t(X/Y/Z)\tx.trc\nDataRate\tNumMarkers\tUnits\n60\t999999\tmm\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n1\t0\t1\t2\t3\n"
+    text = ("PathFileType\t4\t(X/Y/Z)\tx.trc\nDataRate\tNumMarkers\tUnits\n60\t999999\tmm\n"
+            "Frame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n1\t0\t1\t2\t3\n")
     with pytest.raises(mocaplabel.FileFormatError, match="NumMarkers"):
         _core.read_trc_bytes(text.encode(), "many.trc")
 

@@ -112,7 +112,8 @@ def test_full_marker_set_shape():
 def test_left_and_right_are_not_mirror_images():
     names = synthetic.marker_set_dict("full")["markers"]
     rest = dict(zip(names, synthetic.rest_positions("full")))
-    mirrored = [np.abs(rest["L" + m[1:]] - rest[m] * [-1, 1, 1]).max() for m in names if m.startswith("R") and "L" + m[1:] in rest]
+    mirrored = [np.abs(rest["L" + m[1:]] - rest[m] * [-1, 1, 1]).max()
+                for m in names if m.startswith("R") and "L" + m[1:] in rest]
     assert max(mirrored) > 0.03 and sum(d > 0.02 for d in mirrored) >= 4
 
 

@@ -19,19 +19,22 @@ void define_labeling(py::module_& m) {
       .def_readonly("points", &Labeling::points)
       .def_readonly("markers", &Labeling::markers)
       .def_property_readonly(
-          "labels", [](py::object self) {
+          "labels",
+          [](py::object self) {
             auto& l = self.cast<const Labeling&>();
             return view(l.labels, {l.frames, l.points}, self);
           },
           "(frames, points) int32: marker index of each point, -1 where unlabeled or no point.")
       .def_property_readonly(
-          "confidence", [](py::object self) {
+          "confidence",
+          [](py::object self) {
             auto& l = self.cast<const Labeling&>();
             return view(l.confidence, {l.frames, l.points}, self);
           },
           "(frames, points) float32 in [0, 1]; 0 where unlabeled.")
       .def_property_readonly(
-          "positions", [](py::object self) {
+          "positions",
+          [](py::object self) {
             auto& l = self.cast<const Labeling&>();
             // A method may skip storing positions to save memory: then (0, markers, 3).
             py::ssize_t rows = l.positions.empty() ? 0 : l.frames;
@@ -40,7 +43,8 @@ void define_labeling(py::module_& m) {
           "(frames, markers, 3) float32: fitted marker positions in metres (the SOM's neurons); "
           "(0, markers, 3) when the method was asked not to keep them.")
       .def_property_readonly(
-          "iterations", [](py::object self) {
+          "iterations",
+          [](py::object self) {
             auto& l = self.cast<const Labeling&>();
             return view(l.iterations, {l.frames}, self);
           },

@@ -9,7 +9,8 @@ namespace mocaplabel::bindings {
 
 void define_skeleton(py::module_& m) {
   py::class_<MarkerSet>(m, "MarkerSet", "Named markers, the segment each sits on, and the segment hierarchy.")
-      .def(py::init<std::string, std::vector<std::string>, std::vector<int>, std::vector<std::string>, std::vector<int>>(),
+      .def(py::init<std::string, std::vector<std::string>, std::vector<int>, std::vector<std::string>,
+                    std::vector<int>>(),
            py::arg("name"), py::arg("segment_names"), py::arg("segment_parents"), py::arg("marker_names"),
            py::arg("marker_segments"),
            "segment_parents[i]: index of segment i's parent or -1 for a root; marker_segments[j]: index of the "

@@ -319,7 +319,8 @@ def _pose(frames, rate, tpose_frames, scale, rng):
     n_seg = len(_SEGMENTS)
     rotations = np.empty((frames, n_seg, 3, 3))
     origins = np.empty((frames, n_seg, 3))
-    root = joints[0] + np.stack([np.zeros(frames), WALK_SPEED * scale * walked, 0.01 * scale * w * np.cos(2 * phase)], -1)
+    bob = 0.01 * scale * w * np.cos(2 * phase)
+    root = joints[0] + np.stack([np.zeros(frames), WALK_SPEED * scale * walked, bob], -1)
     for i, (name, parent, _) in enumerate(_SEGMENTS):
         if parent is None:
             rotations[:, i] = local[name]

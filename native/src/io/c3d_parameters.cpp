@@ -36,7 +36,8 @@ C3dParameters::C3dParameters(const C3dBytes& bytes, std::size_t start) : bytes_(
     const int id = bytes.i8(pos + 1);
     if (name_length == 0 || id == 0) break;  // the terminating entry
     bytes.need(pos + 2, static_cast<std::size_t>(name_length) + 2, "a parameter entry");
-    std::string name = upper(trim(utf8_text({reinterpret_cast<const char*>(bytes.at(pos + 2)), static_cast<std::size_t>(name_length)})));
+    std::string name = upper(
+        trim(utf8_text({reinterpret_cast<const char*>(bytes.at(pos + 2)), static_cast<std::size_t>(name_length)})));
     const std::size_t offset_at = pos + 2 + static_cast<std::size_t>(name_length);
     const std::uint16_t next = bytes.u16(offset_at);
     const std::size_t body = offset_at + 2;
@@ -86,18 +87,20 @@ std::optional<double> C3dParameters::number(const std::string& group, const std:
   if (!p || index >= p->elements) return std::nullopt;
   const std::size_t o = p->offset + index * static_cast<std::size_t>(std::abs(p->type));
   switch (p->type) {
-    case 1: return bytes_.u8(o);
-    case 2: return bytes_.i16(o);
-    case 4: return bytes_.f32(o);
-    default: return std::nullopt;
+    case 1:
+      return bytes_.u8(o);
+    case 2:
+      return bytes_.i16(o);
+    case 4:
+      return bytes_.f32(o);
+    default:
+      return std::nullopt;
   }
 }
 
-std::optional<double> C3dParameters::count(const std::string& group, const std::string& name,
-                                           std::size_t index) const {
+std::optional<double> C3dParameters::count(const std::string& group, const std::string& name, std::size_t index) const {
   const C3dParameter* p = find(group, name);
-  if (p && p->type == 2 && index < p->elements)
-    return bytes_.u16(p->offset + index * 2);
+  if (p && p->type == 2 && index < p->elements) return bytes_.u16(p->offset + index * 2);
   return number(group, name, index);
 }
 

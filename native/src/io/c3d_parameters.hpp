@@ -15,10 +15,10 @@ namespace mocaplabel::io {
 struct C3dParameter {
   std::string group;
   std::string name;
-  int type = 0;               // -1 char, 1 byte, 2 int16, 4 float
-  std::vector<int> dims;      // none for a scalar
-  std::size_t offset = 0;     // of the first data byte in the buffer
-  std::size_t elements = 0;   // product of dims (1 for a scalar)
+  int type = 0;  // -1 char, 1 byte, 2 int16, 4 float
+  std::vector<int> dims;  // none for a scalar
+  std::size_t offset = 0;  // of the first data byte in the buffer
+  std::size_t elements = 0;  // product of dims (1 for a scalar)
 };
 
 class C3dParameters {

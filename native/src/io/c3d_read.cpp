@@ -58,7 +58,8 @@ std::int64_t analog_words(const C3dBytes& bytes, const C3dParameters& params, do
   if (used && *used >= 0 && *used <= 65535 && rate && *rate > 0 && point_rate > 0 && std::isfinite(*rate)) {
     if (*used == 0) return 0;
     const double per_frame = std::round(*rate / point_rate);
-    if (per_frame >= 1 && per_frame < 65536) return static_cast<std::int64_t>(*used) * static_cast<std::int64_t>(per_frame);
+    if (per_frame >= 1 && per_frame < 65536)
+      return static_cast<std::int64_t>(*used) * static_cast<std::int64_t>(per_frame);
   }
   return bytes.u16(word(3));
 }
@@ -113,7 +114,8 @@ Capture read_c3d_bytes(const std::uint8_t* data, std::size_t size, const std::st
 
   c.columns = static_cast<Index>(points);
   const std::size_t data_start = static_cast<std::size_t>(data_block - 1) * kBlock;
-  const std::size_t frame_bytes = (static_cast<std::size_t>(c.columns) * 4 + static_cast<std::size_t>(analog)) * word_size;
+  const std::size_t frame_bytes =
+      (static_cast<std::size_t>(c.columns) * 4 + static_cast<std::size_t>(analog)) * word_size;
   if (data_start > size) bytes.fail("truncated file: the data section starts past its end");
   if (frame_bytes == 0) frames = frames > 0 ? frames : 0;
   else if (static_cast<std::size_t>(frames) > (size - data_start) / frame_bytes)

@@ -45,7 +45,8 @@ class ParameterWriter {
   std::size_t int16(int group, const std::string& name, std::vector<int> values, bool array = false) {
     std::vector<std::uint8_t> data;
     for (int v : values) put16(data, v);
-    param(group, name, 2, array || values.size() != 1 ? std::vector<int>{static_cast<int>(values.size())} : std::vector<int>{}, data);
+    param(group, name, 2,
+          array || values.size() != 1 ? std::vector<int>{static_cast<int>(values.size())} : std::vector<int>{}, data);
     return kSectionHeader + out_.size() - 1 - data.size();
   }
   void real(int group, const std::string& name, float value) {
@@ -60,7 +61,8 @@ class ParameterWriter {
   void strings(int group, const std::string& name, const std::vector<std::string>& values, bool as_array = true) {
     std::size_t width = 1;
     for (const auto& v : values) width = std::max(width, v.size());
-    if (width > 255) throw InvalidArgument("C3D: '" + values.front().substr(0, 40) + "...' is longer than 255 characters");
+    if (width > 255)
+      throw InvalidArgument("C3D: '" + values.front().substr(0, 40) + "...' is longer than 255 characters");
     std::vector<std::uint8_t> data;
     for (const auto& v : values) {
       data.insert(data.end(), v.begin(), v.end());
@@ -163,7 +165,8 @@ std::vector<std::uint8_t> c3d_bytes(const Capture& c) {
   w.real(1, "RATE", static_cast<float>(c.rate));
   w.text(1, "UNITS", units);
   chunked_strings(w, 1, "LABELS", c.labels);
-  chunked_strings(w, 1, "DESCRIPTIONS", c.descriptions.empty() ? std::vector<std::string>(c.labels.size()) : c.descriptions);
+  chunked_strings(w, 1, "DESCRIPTIONS",
+                  c.descriptions.empty() ? std::vector<std::string>(c.labels.size()) : c.descriptions);
   w.text(1, "X_SCREEN", "+X");
   w.text(1, "Y_SCREEN", c.up_axis == 'Y' ? "+Y" : "+Z");
   w.int16(2, "USED", {0});

@@ -1,6 +1,6 @@
+#include <sys/stat.h>
 #include <cmath>
 #include <limits>
-#include <sys/stat.h>
 
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
@@ -26,7 +26,7 @@ const std::string* string_attribute(const Imf::Header& h, const char* name) {
 
 Capture read_exr(const std::string& path, double default_rate) {
   auto fail = [&](const std::string& what) { throw FileFormatError(path + ": " + what); };
-  struct stat st {};
+  struct stat st{};
   if (::stat(path.c_str(), &st) != 0) fail("cannot open for reading (no such file)");
   Capture c;
   std::vector<float> pixels;
@@ -52,7 +52,8 @@ Capture read_exr(const std::string& path, double default_rate) {
     const char* names[4] = {"R", "G", "B", "A"};
     const std::size_t x_stride = sizeof(float) * 4, y_stride = x_stride * static_cast<std::size_t>(width);
     for (int k = 0; k < 4; ++k)
-      fb.insert(names[k], Imf::Slice::Make(Imf::FLOAT, pixels.data() + k, dw, x_stride, y_stride, 1, 1, k == 3 ? 1.0 : 0.0));
+      fb.insert(names[k],
+                Imf::Slice::Make(Imf::FLOAT, pixels.data() + k, dw, x_stride, y_stride, 1, 1, k == 3 ? 1.0 : 0.0));
     file.setFrameBuffer(fb);
     file.readPixels(dw.min.y, dw.max.y);
 

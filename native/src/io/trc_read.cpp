@@ -83,8 +83,7 @@ Capture read_trc_bytes(const char* data, std::size_t size, const std::string& na
   const std::size_t named = names.size() >= 3 ? (names.size() - 2 + 2) / 3 : 0;
   if (!markers || *markers < 0 || *markers != std::floor(*markers)) fail("bad header: NumMarkers must be a count");
   if (*markers > static_cast<double>(named))
-    fail("bad header: NumMarkers is " + number_text(*markers) + " but the marker line names " +
-         std::to_string(named));
+    fail("bad header: NumMarkers is " + number_text(*markers) + " but the marker line names " + std::to_string(named));
   c.columns = static_cast<Index>(*markers);
   c.units = header("Units").empty() ? std::string("mm") : std::string(header("Units"));
   double unit = metres_per_unit(c.units);
@@ -133,8 +132,8 @@ Capture read_trc_bytes(const char* data, std::size_t size, const std::string& na
           continue;
         }
         const auto where = [&] {
-          return "line " + std::to_string(lines.number()) + ", marker " + c.labels[static_cast<std::size_t>(m)] +
-                 " " + "XYZ"[k] + ": '" + std::string(field) + "' ";
+          return "line " + std::to_string(lines.number()) + ", marker " + c.labels[static_cast<std::size_t>(m)] + " " +
+                 "XYZ"[k] + ": '" + std::string(field) + "' ";
         };
         if (!x) fail(where() + "is not a number");
         const double metres = *x * unit;
@@ -154,8 +153,8 @@ Capture read_trc_bytes(const char* data, std::size_t size, const std::string& na
       fail("truncated file: the last row is cut off");
   }
   if (declared && *declared > static_cast<double>(c.frames))
-    fail("truncated file: NumFrames is " + number_text(*declared) + " but it holds " +
-         std::to_string(c.frames) + " rows");
+    fail("truncated file: NumFrames is " + number_text(*declared) + " but it holds " + std::to_string(c.frames) +
+         " rows");
   return c;
 }
 

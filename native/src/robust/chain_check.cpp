@@ -200,8 +200,8 @@ int exchange_stretches(const std::vector<Group>& pairs, const BodyModel& body, c
     const Group& p = pairs[k];
     const Index b0 = begin[k];
     const bool by_votes = seen[k] >= kMinStretch && votes[k] >= kMajority * seen[k];
-    const bool by_sums = seen[k] >= kMinSumStretch && sum_swapped[k] < kSumRatio * sum_now[k] &&
-                         sum_now[k] > kSumBroken * sum_floor[k];
+    const bool by_sums =
+        seen[k] >= kMinSumStretch && sum_swapped[k] < kSumRatio * sum_now[k] && sum_now[k] > kSumBroken * sum_floor[k];
     // Most of the take in one stretch (no gap broke it): the take-level
     // checks judge that, with what the template's distances can tell apart
     // (a template of another build fits a near-equilateral head rotated).
@@ -272,13 +272,13 @@ int exchange_stretches(const std::vector<Group>& pairs, const BodyModel& body, c
       }
       if (now.floor < 1e-9) continue;  // no neighbour labeled (a difference, so not exactly 0)
       if (quiet || now.all < kQuiet * now.floor) {
-        swapped = now;  // fits well as labeled: evidence for the labels (and the most frames: not worth the exchange's cost)
+        swapped =
+            now;  // fits well as labeled: evidence for the labels (and the most frames: not worth the exchange's cost)
       } else {
         if (rotation) {
           // The point at slots[i] takes label next(i): label m[j] ends at slots[j - 1].
           for (size_t j = 0; j < n; ++j) moved_slots[j] = slots[(j + n - 1) % n];
-          for (size_t i = 0; i < n; ++i)
-            add_errors(f, p.next(i), slots[i], &p, swapped, false, moved_slots.data());
+          for (size_t i = 0; i < n; ++i) add_errors(f, p.next(i), slots[i], &p, swapped, false, moved_slots.data());
         } else {
           for (size_t i = 0; i < n; ++i) add_errors(f, p.next(i), slots[i], &p, swapped);
         }

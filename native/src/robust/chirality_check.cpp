@@ -67,8 +67,8 @@ std::vector<Tetrahedron> tetrahedra(const Eigen::MatrixX3d& rest, int a, int b, 
     for (size_t j = i + 1; j < context.size(); ++j) {
       const int c = context[i], d = context[j];
       if (c == a || c == b || d == a || d == b) continue;
-      const double v = flatness(rest.row(a).transpose(), rest.row(b).transpose(), rest.row(c).transpose(),
-                                rest.row(d).transpose());
+      const double v =
+          flatness(rest.row(a).transpose(), rest.row(b).transpose(), rest.row(c).transpose(), rest.row(d).transpose());
       if (std::abs(v) >= kMinFlatness) out.push_back({c, d, v});
     }
   return out;
@@ -76,7 +76,7 @@ std::vector<Tetrahedron> tetrahedra(const Eigen::MatrixX3d& rest, int a, int b, 
 
 struct Vote {
   double mirrored_share = 0.0;  // of the frames whose weighted vote says mirrored
-  double agreement = 0.0;       // mean over frames of the vote over its maximum: 1 = the template's signs
+  double agreement = 0.0;  // mean over frames of the vote over its maximum: 1 = the template's signs
 };
 
 // The tetrahedra of pair (a, b) vote per sampled frame (where a, b and some

@@ -20,11 +20,11 @@ struct History {
   std::int32_t piece1 = -1;
   Index frame2 = -1, slot2 = -1;  // seen before that
   std::int32_t piece2 = -1;
-  std::int32_t piece = -1;        // its current piece, -1 = not seen yet
+  std::int32_t piece = -1;  // its current piece, -1 = not seen yet
 };
 
 struct Track {
-  size_t fragment;          // compact fragment index
+  size_t fragment;  // compact fragment index
   Eigen::Vector3d x, pred;  // point now; where its last frames say it would be
 };
 

@@ -119,8 +119,8 @@ int drop_coexisting_claims(const PointFrames& take, const std::int32_t* fragment
         const std::int32_t other = std::get<1>(c) == g ? std::get<2>(c) : std::get<2>(c) == g ? std::get<1>(c) : -1;
         return other >= 0 && std::find(kept.begin(), kept.end(), other) != kept.end();
       };
-      const bool beaten = std::any_of(conflicts.begin() + static_cast<long>(i),
-                                      conflicts.begin() + static_cast<long>(end), meets_kept);
+      const bool beaten =
+          std::any_of(conflicts.begin() + static_cast<long>(i), conflicts.begin() + static_cast<long>(end), meets_kept);
       if (beaten) lost.push_back({g, l});
       else kept.push_back(g);
     }

@@ -119,7 +119,8 @@ class SegmentFitter {
     for (size_t i = 0; i < own.size(); ++i) {
       const Eigen::Vector3d x = pose.apply(rest_.row(own[i]).transpose());
       for (size_t j = 0; j < free.size(); ++j)
-        cost(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = (points_.row(free[j]).transpose() - x).squaredNorm();
+        cost(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
+            (points_.row(free[j]).transpose() - x).squaredNorm();
     }
     double total = 0.0;
     const auto a = solve_assignment(cost, gate * gate, &total);
@@ -139,11 +140,13 @@ class SegmentFitter {
       assign(pose, own, 2.0 * gate_, rows);
       std::vector<Eigen::Vector3d> src, dst;
       for (size_t i = 0; i < own.size(); ++i)
-        if (rows[i] >= 0) src.push_back(scale * rest_.row(own[i]).transpose()), dst.push_back(points_.row(rows[i]).transpose());
+        if (rows[i] >= 0)
+          src.push_back(scale * rest_.row(own[i]).transpose()), dst.push_back(points_.row(rows[i]).transpose());
       if (pivot) src.push_back(scale * rest_.row(pivot_marker).transpose()), dst.push_back(*pivot);
       if (src.size() < 3) break;
       Eigen::MatrixX3d a(static_cast<Eigen::Index>(src.size()), 3), b(a.rows(), 3);
-      for (size_t i = 0; i < src.size(); ++i) a.row(static_cast<Eigen::Index>(i)) = src[i], b.row(static_cast<Eigen::Index>(i)) = dst[i];
+      for (size_t i = 0; i < src.size(); ++i)
+        a.row(static_cast<Eigen::Index>(i)) = src[i], b.row(static_cast<Eigen::Index>(i)) = dst[i];
       // Scale fixed: the similarity fit would shrink a small set onto a wrong point.
       RigidTransform t = fit_trimmed(a, b, false, gate_, a.rows() - (pivot ? 1 : 0));
       t.scale = scale;
@@ -191,8 +194,9 @@ Eigen::MatrixX3d fit_segments(const BodyModel& body, const RigidTransform& whole
       const int pivot_marker = set.markers.back();
       const int parent_set = set_of[pivot_marker];
       const RigidTransform parent = parent_set >= 0 ? pose[parent_set] : whole;
-      const Eigen::Vector3d pivot = point_of[pivot_marker] >= 0 ? Eigen::Vector3d(points.row(point_of[pivot_marker]).transpose())
-                                                                : parent.apply(rest.row(pivot_marker).transpose());
+      const Eigen::Vector3d pivot = point_of[pivot_marker] >= 0
+                                        ? Eigen::Vector3d(points.row(point_of[pivot_marker]).transpose())
+                                        : parent.apply(rest.row(pivot_marker).transpose());
       // Rank the orientations by a cheap nearest-point cost, refine the best few.
       // A mild prior for small turns from the template's pose keeps a segment
       // from taking a neighbour's points when both fit (the head swung onto
@@ -229,7 +233,8 @@ Eigen::MatrixX3d fit_segments(const BodyModel& body, const RigidTransform& whole
       const size_t sizes = own.size() >= 2 ? kLimbScales.size() : 1;
       for (size_t k = 0; k < sizes; ++k)
         for (size_t r = 0; r < rotations.size(); ++r)
-          ranked.push_back({fitter.nearest_cost(posed(r, k), own) + turn_cost(rotations[r]) + size_cost(kLimbScales[k]), r, k});
+          ranked.push_back(
+              {fitter.nearest_cost(posed(r, k), own) + turn_cost(rotations[r]) + size_cost(kLimbScales[k]), r, k});
       const size_t keep = std::min<size_t>(4, ranked.size());
       std::partial_sort(ranked.begin(), ranked.begin() + static_cast<long>(keep), ranked.end());
       double best = std::numeric_limits<double>::infinity();
@@ -262,11 +267,13 @@ double shape_residual(const BodyModel& body, const FitSet& set, const Eigen::Mat
   Eigen::MatrixX3d src(static_cast<Eigen::Index>(rows.size()), 3), dst(src.rows(), 3);
   for (size_t k = 0; k < rows.size(); ++k) {
     src.row(static_cast<Eigen::Index>(k)) = body.rest().row(set.markers[static_cast<size_t>(rows[k])]);
-    dst.row(static_cast<Eigen::Index>(k)) = points.row(assigned[static_cast<size_t>(set.markers[static_cast<size_t>(rows[k])])]);
+    dst.row(static_cast<Eigen::Index>(k)) =
+        points.row(assigned[static_cast<size_t>(set.markers[static_cast<size_t>(rows[k])])]);
   }
   const RigidTransform t = fit_rigid(src, dst, {}, true);
   double r = 0.0;
-  for (Eigen::Index k = 0; k < src.rows(); ++k) r += (t.apply(src.row(k).transpose()) - dst.row(k).transpose()).squaredNorm();
+  for (Eigen::Index k = 0; k < src.rows(); ++k)
+    r += (t.apply(src.row(k).transpose()) - dst.row(k).transpose()).squaredNorm();
   return r;
 }
 
@@ -300,7 +307,8 @@ double structure_cost(const BodyModel& body, const Eigen::MatrixX3d& points, con
         total += 1.0;
         continue;
       }
-      const Eigen::Vector3d at = fitted ? t.apply(body.rest().row(m).transpose()) : Eigen::Vector3d(pred.row(m).transpose());
+      const Eigen::Vector3d at =
+          fitted ? t.apply(body.rest().row(m).transpose()) : Eigen::Vector3d(pred.row(m).transpose());
       total += std::min(1.0, (points.row(p).transpose() - at).squaredNorm() / g2);
     }
   }
@@ -392,8 +400,7 @@ InitResult initialise_frame(const BodyModel& body, const Eigen::MatrixX3d& point
   double best = 2.0;
   RigidTransform whole;
   for (double sign : {1.0, -1.0}) {
-    const Eigen::Matrix3d upright =
-        Eigen::Quaterniond::FromTwoVectors(sign * body.long_axis(), up).toRotationMatrix();
+    const Eigen::Matrix3d upright = Eigen::Quaterniond::FromTwoVectors(sign * body.long_axis(), up).toRotationMatrix();
     for (double s : {scale * 0.95, scale * 1.05}) {
       const Eigen::MatrixX3d shape = s * (centred * upright.transpose());
       double c = 1.0;
@@ -413,7 +420,8 @@ InitResult initialise_frame(const BodyModel& body, const Eigen::MatrixX3d& point
   Eigen::MatrixX3d pred(n_markers, 3);
   for (int it = 0; it < 4; ++it) {
     Eigen::MatrixX3d trunk_pred(trunk_rest.rows(), 3);
-    for (Eigen::Index i = 0; i < trunk_rest.rows(); ++i) trunk_pred.row(i) = whole.apply(trunk_rest.row(i).transpose()).transpose();
+    for (Eigen::Index i = 0; i < trunk_rest.rows(); ++i)
+      trunk_pred.row(i) = whole.apply(trunk_rest.row(i).transpose()).transpose();
     assignment_cost(trunk_pred, points, (it < 2 ? coarse_gate : 2.0 * gate) * whole.scale, &assigned);
     std::vector<int> rows;
     for (size_t i = 0; i < trunk.size(); ++i)

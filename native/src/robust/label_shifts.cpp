@@ -165,8 +165,13 @@ int one_round(const BodyModel& body, const PointFrames& take, const std::int32_t
           const double after = set_errors(set, take, f, moved, tolerance, slack, &after_pairs);
           if (after_pairs < now_pairs) return;  // fewer distances judged: not comparable
           const auto y = [&](int i) { return i < 0 ? -1 : set.markers[static_cast<size_t>(i)]; };
-          const Shift key{static_cast<std::int32_t>(si), frag(f, q), y(i1), frag(f, place[static_cast<size_t>(i1)]),
-                          y(i2), i2 < 0 ? -1 : frag(f, place[static_cast<size_t>(i2)]), y(ix)};
+          const Shift key{static_cast<std::int32_t>(si),
+                          frag(f, q),
+                          y(i1),
+                          frag(f, place[static_cast<size_t>(i1)]),
+                          y(i2),
+                          i2 < 0 ? -1 : frag(f, place[static_cast<size_t>(i2)]),
+                          y(ix)};
           Evidence& ev = evidence[key];
           for (int i : {i1, i2, ix}) {
             if (i < 0) continue;
@@ -223,10 +228,12 @@ int one_round(const BodyModel& body, const PointFrames& take, const std::int32_t
     if (used(used_fragments, s.q) || used(used_fragments, s.f1) || used(used_fragments, s.f2)) continue;
     // The same shift without the unlabeled marker, where it passes too:
     // the one that labels more of the segment goes.
-    if (s.x < 0 && std::any_of(candidates.begin(), candidates.end(), [&](const Candidate& o) {
-          return o.shift.x >= 0 && o.shift.set == s.set && o.shift.q == s.q && o.shift.y1 == s.y1 &&
-                 o.shift.f1 == s.f1 && o.shift.y2 == s.y2 && o.shift.f2 == s.f2;
-        }))
+    if (s.x < 0 && std::any_of(
+                       candidates.begin(), candidates.end(),
+                       [&](const Candidate& o) {
+                         return o.shift.x >= 0 && o.shift.set == s.set && o.shift.q == s.q && o.shift.y1 == s.y1 &&
+                                o.shift.f1 == s.f1 && o.shift.y2 == s.y2 && o.shift.f2 == s.f2;
+                       }))
       continue;
     for (const std::int32_t g : {s.q, s.f1, s.f2}) used_fragments.push_back(g);
     applied += apply_shift(s, take, fragments, n_markers, slot_of, labels, confidence) ? 1 : 0;

@@ -22,7 +22,7 @@ constexpr double kMinRatio = 0.5, kMaxRatio = 2.0;
 constexpr int kMostAdoptionsPerMarker = 4;
 
 struct Sample {
-  Index k;     // index into the sampled frames
+  Index k;  // index into the sampled frames
   Index slot;  // slot of the point in that frame
 };
 
@@ -31,15 +31,15 @@ enum class Keeps : char { unjudged, yes, no };
 // How one set of a marker's samples keeps its distances to its mates.
 struct Judgement {
   std::vector<Keeps> mate;  // per neighbour of the marker (BodyModel::neighbours order)
-  int keeps = 0;            // mates whose distance stays within the tolerance
-  int breaks = 0;           // mates whose distance does not
-  bool in_range = true;     // every judged distance within the template's plausible range
-  int own_keeps = 0;        // of the keeps: mates on the marker's own segment
-  int own_breaks = 0;       // of the breaks: mates on the marker's own segment
-  bool own_within = true;   // every judged own-segment distance within the segment's plausible size
-  Index frames = 0;         // samples shared with judged mates, summed
-  double worst = 0.0;       // largest 90th-percentile deviation among the judged mates
-  double misfit = 0.0;      // mean |log(median / template length)| over the judged mates
+  int keeps = 0;  // mates whose distance stays within the tolerance
+  int breaks = 0;  // mates whose distance does not
+  bool in_range = true;  // every judged distance within the template's plausible range
+  int own_keeps = 0;  // of the keeps: mates on the marker's own segment
+  int own_breaks = 0;  // of the breaks: mates on the marker's own segment
+  bool own_within = true;  // every judged own-segment distance within the segment's plausible size
+  Index frames = 0;  // samples shared with judged mates, summed
+  double worst = 0.0;  // largest 90th-percentile deviation among the judged mates
+  double misfit = 0.0;  // mean |log(median / template length)| over the judged mates
 };
 
 class RigidFragments {
@@ -125,11 +125,15 @@ class RigidFragments {
   }
 
  private:
-  Index& slot(Index k, int m) { return slot_of_[static_cast<size_t>(k) * static_cast<size_t>(body_.marker_count()) + static_cast<size_t>(m)]; }
+  Index& slot(Index k, int m) {
+    return slot_of_[static_cast<size_t>(k) * static_cast<size_t>(body_.marker_count()) + static_cast<size_t>(m)];
+  }
   size_t index_of(std::int32_t id) const {
     return static_cast<size_t>(std::lower_bound(ids_.begin(), ids_.end(), id) - ids_.begin());
   }
-  std::int32_t label_at(const Sample& x) const { return labels_[frames_[static_cast<size_t>(x.k)] * take_.points + x.slot]; }
+  std::int32_t label_at(const Sample& x) const {
+    return labels_[frames_[static_cast<size_t>(x.k)] * take_.points + x.slot];
+  }
 
   // 90th percentile of the distances' deviation from their median, and the median.
   static std::pair<double, double> spread(std::vector<double>& d) {
@@ -182,8 +186,7 @@ class RigidFragments {
   // distance across a joint varies must not lose its labels to a point of
   // its own segment); where m is unlabeled, the candidate must keep at least
   // one distance and break none.
-  bool better_than_labels(int m, const std::vector<Sample>& candidate, const Judgement& j,
-                          std::vector<Sample>& now) {
+  bool better_than_labels(int m, const std::vector<Sample>& candidate, const Judgement& j, std::vector<Sample>& now) {
     now.clear();
     for (const Sample& x : candidate) {
       const Index s = slot(x.k, m);
@@ -345,7 +348,7 @@ class RigidFragments {
       for (const Sample& p : x) slot(p.k, m) = p.slot;  // m on X, n where it is
       const Judgement keep_m = judge(m, x), keep_n = judge(n, y);
       for (const Sample& p : x) slot(p.k, m) = -1, slot(p.k, n) = p.slot;  // n on X ...
-      for (const Sample& q : y) slot(q.k, m) = q.slot;                      // ... m on n's point
+      for (const Sample& q : y) slot(q.k, m) = q.slot;  // ... m on n's point
       const Judgement swap_n = judge(n, x), swap_m = judge(m, y);
       for (size_t i = 0; i < x.size(); ++i) slot(x[i].k, m) = saved[i].first, slot(x[i].k, n) = saved[i].second;
       const bool swap_keeps = swap_n.keeps > 0 && swap_m.keeps > 0 && swap_n.breaks == 0 && swap_m.breaks == 0 &&
@@ -411,8 +414,8 @@ class RigidFragments {
   std::int32_t* labels_;
   float* conf_;
   std::vector<Index> frames_;
-  std::vector<int> depth_;       // per marker: its segment's depth below the root
-  std::vector<double> extent_;   // per marker: largest distance between its segment's markers
+  std::vector<int> depth_;  // per marker: its segment's depth below the root
+  std::vector<double> extent_;  // per marker: largest distance between its segment's markers
   std::vector<Index> slot_of_;  // (sampled frame, marker) -> slot or -1
   std::vector<std::int32_t> ids_;  // fragment ids seen in the sampled frames, sorted
   std::vector<std::vector<Sample>> samples_;  // per fragment: its sampled points

@@ -30,7 +30,8 @@ double fit_residual(const FitSet& set, const std::vector<int>& rows, const std::
   }
   const RigidTransform t = fit_rigid(src, dst, {});
   double r = 0.0;
-  for (Eigen::Index k = 0; k < src.rows(); ++k) r += (t.apply(src.row(k).transpose()) - dst.row(k).transpose()).squaredNorm();
+  for (Eigen::Index k = 0; k < src.rows(); ++k)
+    r += (t.apply(src.row(k).transpose()) - dst.row(k).transpose()).squaredNorm();
   return r;
 }
 
@@ -82,8 +83,7 @@ long decide(const Stretch& st, float* confidence, float* other_confidence) {
 }  // namespace
 
 long prefer_sweep_by_shape(const BodyModel& body, const PointFrames& take, const std::int32_t* labels,
-                           float* confidence, const std::int32_t* other_labels, float* other_confidence,
-                           double noise) {
+                           float* confidence, const std::int32_t* other_labels, float* other_confidence, double noise) {
   const int n_markers = body.marker_count();
   const Index points = take.points;
   const std::vector<FitSet>& sets = body.fit_sets();
@@ -140,8 +140,11 @@ long prefer_sweep_by_shape(const BodyModel& body, const PointFrames& take, const
         open[k].pattern = pattern;
       }
       last_frame[k] = f;
-      Disagreement d{fit_residual(set, rows, sa, take, f), fit_residual(set, rows, sb, take, f),
-                     noise * noise * static_cast<double>(rows.size()), {}, {}};
+      Disagreement d{fit_residual(set, rows, sa, take, f),
+                     fit_residual(set, rows, sb, take, f),
+                     noise * noise * static_cast<double>(rows.size()),
+                     {},
+                     {}};
       for (int i = 0; i < set.own; ++i) {
         const size_t m = static_cast<size_t>(set.markers[static_cast<size_t>(i)]);
         if (slot_a[m] == slot_b[m]) continue;

@@ -27,7 +27,8 @@ struct Search {
   int support(size_t i, const std::vector<int>& pick) const {
     int n = static_cast<int>(q.known[i].size());
     for (size_t j = 0; j < pick.size(); ++j)
-      if (j != i && pick[j] >= 0 && q.pair_tolerance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) > 0.0) ++n;
+      if (j != i && pick[j] >= 0 && q.pair_tolerance(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) > 0.0)
+        ++n;
     return n;
   }
 
@@ -59,8 +60,9 @@ struct Search {
       for (size_t j = 0; j < depth && ok; ++j) {
         const double tol = q.pair_tolerance(static_cast<Eigen::Index>(depth), static_cast<Eigen::Index>(j));
         if (chosen[j] < 0 || tol <= 0.0) continue;
-        const double d = distance_error(points.row(p).transpose(), points.row(chosen[j]).transpose(),
-                                        q.pair_length(static_cast<Eigen::Index>(depth), static_cast<Eigen::Index>(j)), tol);
+        const double d =
+            distance_error(points.row(p).transpose(), points.row(chosen[j]).transpose(),
+                           q.pair_length(static_cast<Eigen::Index>(depth), static_cast<Eigen::Index>(j)), tol);
         if (d < 0.0) ok = false;
         else e += d;
       }
@@ -83,8 +85,15 @@ StructureMatch search_structure(const StructureQuery& q, const Eigen::MatrixX3d&
   const size_t k = q.known.size();
   StructureMatch out{std::vector<int>(k, -1), std::vector<double>(k, 0.0)};
   if (k == 0) return out;
-  Search s{q, points, std::vector<std::vector<std::pair<int, double>>>(k), std::vector<std::vector<double>>(k),
-           std::vector<int>(k, -1), {}, std::vector<double>(k, 0.0), {}, std::vector<double>(k, 0.0)};
+  Search s{q,
+           points,
+           std::vector<std::vector<std::pair<int, double>>>(k),
+           std::vector<std::vector<double>>(k),
+           std::vector<int>(k, -1),
+           {},
+           std::vector<double>(k, 0.0),
+           {},
+           std::vector<double>(k, 0.0)};
   for (size_t i = 0; i < k; ++i) {
     for (int p : q.free_points) {
       double e = 0.0;
@@ -106,7 +115,8 @@ StructureMatch search_structure(const StructureQuery& q, const Eigen::MatrixX3d&
     for (size_t c = 0; c < s.candidates[i].size(); ++c)
       for (const auto& con : q.known[i]) {
         if (con.choice_scale <= 0.0) continue;
-        const double e = ((points.row(s.candidates[i][c].first).transpose() - con.at).norm() - con.length) / con.choice_scale;
+        const double e =
+            ((points.row(s.candidates[i][c].first).transpose() - con.at).norm() - con.length) / con.choice_scale;
         s.choice[i][c] += e * e;
       }
   }

@@ -47,7 +47,8 @@ void measure_subject_geometry(BodyModel& body, const PointFrames& take, const st
       const auto& ms = sets[i].markers;
       if (!std::all_of(ms.begin(), ms.end(), [&](int m) { return slot_of[static_cast<size_t>(m)] >= 0; })) continue;
       Eigen::MatrixX3d x(static_cast<Eigen::Index>(ms.size()), 3);
-      for (size_t k = 0; k < ms.size(); ++k) x.row(static_cast<Eigen::Index>(k)) = take.at(f, slot_of[static_cast<size_t>(ms[k])]);
+      for (size_t k = 0; k < ms.size(); ++k)
+        x.row(static_cast<Eigen::Index>(k)) = take.at(f, slot_of[static_cast<size_t>(ms[k])]);
       samples[i].push_back(std::move(x));
     }
   }

@@ -33,7 +33,6 @@ std::vector<double> sorted_lengths(const Eigen::MatrixX3d& x) {
   return d;
 }
 
-
 // A hypothesis about a fit set's labels: the point labeled with row
 // sources[t]'s marker is really row rows[t]'s marker.
 struct Relabeling {
@@ -73,7 +72,8 @@ double separation(const Eigen::MatrixX3d& shape, const Relabeling& r) {
   for (Eigen::Index i = 0; i < shape.rows(); ++i)
     for (Eigen::Index j = i + 1; j < shape.rows(); ++j) {
       const double now = (shape.row(i) - shape.row(j)).norm();
-      const double then = (shape.row(source[static_cast<size_t>(i)]) - shape.row(source[static_cast<size_t>(j)])).norm();
+      const double then =
+          (shape.row(source[static_cast<size_t>(i)]) - shape.row(source[static_cast<size_t>(j)])).norm();
       out = std::max(out, std::abs(now - then));
     }
   return out;
@@ -166,8 +166,8 @@ int exchange_by_handedness(const BodyModel& body, const PointFrames& take, std::
     // their rigid shape, smaller ones have no handedness.
     if (set.own != 3 || set.markers.size() != 4) continue;
     const Eigen::MatrixX3d& ref = set.shape;
-    const double v0 = signed_volume(ref.row(0).transpose(), ref.row(1).transpose(), ref.row(2).transpose(),
-                                    ref.row(3).transpose());
+    const double v0 =
+        signed_volume(ref.row(0).transpose(), ref.row(1).transpose(), ref.row(2).transpose(), ref.row(3).transpose());
     double size = 0.0;
     for (Eigen::Index k = 1; k < 4; ++k) size = std::max(size, (ref.row(k) - ref.row(0)).norm());
     // Nearly flat: the sign would be noise.
@@ -185,7 +185,8 @@ int exchange_by_handedness(const BodyModel& body, const PointFrames& take, std::
       }
       if (!all) continue;
       ++seen;
-      const double v = signed_volume(x.row(0).transpose(), x.row(1).transpose(), x.row(2).transpose(), x.row(3).transpose());
+      const double v =
+          signed_volume(x.row(0).transpose(), x.row(1).transpose(), x.row(2).transpose(), x.row(3).transpose());
       if (v * v0 < 0.0) ++flipped;
     }
     if (seen == 0 || flipped < kMajority * seen) continue;
@@ -209,7 +210,8 @@ int exchange_by_handedness(const BodyModel& body, const PointFrames& take, std::
           }
           if (all) total += similarity_residual(ref.topRows(3), own);
         }
-        if (total < best) best = total, ba = set.markers[static_cast<size_t>(i)], bb = set.markers[static_cast<size_t>(j)];
+        if (total < best)
+          best = total, ba = set.markers[static_cast<size_t>(i)], bb = set.markers[static_cast<size_t>(j)];
       }
     if (ba < 0) continue;
     exchange_everywhere(take.frames * take.points, labels, ba, bb);

@@ -24,8 +24,8 @@ int find_root(std::vector<int>& uf, int a) {
 
 }  // namespace
 
-Tracker::Tracker(const BodyModel& body, const BodyModel& templ, const PointFrames& take,
-                 const std::int32_t* fragments, const RobustParams& params, const Eigen::Vector3d& up)
+Tracker::Tracker(const BodyModel& body, const BodyModel& templ, const PointFrames& take, const std::int32_t* fragments,
+                 const RobustParams& params, const Eigen::Vector3d& up)
     : body_(body),
       templ_(templ),
       take_(take),
@@ -232,7 +232,6 @@ void Tracker::assign_components(const std::vector<int>& rows, int stage) {
   }
   (void)rows;
 }
-
 
 void Tracker::confirm_runs(Index t, const SweepOutput& out) {
   const Index need = params_.confirm_frames;

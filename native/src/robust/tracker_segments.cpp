@@ -33,7 +33,8 @@ void Tracker::stage_rigid_fill(size_t set_index) {
   double worst = 0.0;
   for (size_t k = 0; k < seen.size(); ++k)
     worst = std::max(worst, (pose.apply(src.row(static_cast<Eigen::Index>(k)).transpose()) -
-                             dst.row(static_cast<Eigen::Index>(k)).transpose()).norm());
+                             dst.row(static_cast<Eigen::Index>(k)).transpose())
+                                .norm());
   if (worst > fill_gate_) return;
   // The gate follows how well the fit predicts: a hidden marker must fit the
   // segment's shape as closely as verify_segment asks of its visible labels,
@@ -124,14 +125,17 @@ void Tracker::verify_segment(size_t set_index, Index t, int dir) {
     Eigen::MatrixX3d src(static_cast<Eigen::Index>(use.size()), 3), dst(src.rows(), 3);
     for (size_t k = 0; k < use.size(); ++k) {
       src.row(static_cast<Eigen::Index>(k)) = set.shape.row(use[k]);
-      dst.row(static_cast<Eigen::Index>(k)) = frame_.xyz.row(point_of_marker_[static_cast<size_t>(set.markers[static_cast<size_t>(use[k])])]);
+      dst.row(static_cast<Eigen::Index>(k)) =
+          frame_.xyz.row(point_of_marker_[static_cast<size_t>(set.markers[static_cast<size_t>(use[k])])]);
     }
     const RigidTransform pose = fit_rigid(src, dst, {});
     out.resize(rows.size());
     double worst = 0.0;
     for (size_t k = 0; k < rows.size(); ++k) {
       const int m = set.markers[static_cast<size_t>(rows[k])];
-      out[k] = (pose.apply(set.shape.row(rows[k]).transpose()) - frame_.xyz.row(point_of_marker_[static_cast<size_t>(m)]).transpose()).norm();
+      out[k] = (pose.apply(set.shape.row(rows[k]).transpose()) -
+                frame_.xyz.row(point_of_marker_[static_cast<size_t>(m)]).transpose())
+                   .norm();
       worst = std::max(worst, out[k]);
     }
     return worst;
@@ -174,12 +178,14 @@ void Tracker::undo_exchange(const FitSet& set, const std::vector<int>& rows, con
   Eigen::MatrixX3d src(static_cast<Eigen::Index>(rows.size()), 3), dst(src.rows(), 3);
   for (size_t k = 0; k < rows.size(); ++k) {
     src.row(static_cast<Eigen::Index>(k)) = set.shape.row(rows[k]);
-    dst.row(static_cast<Eigen::Index>(k)) = frame_.xyz.row(point_of_marker_[static_cast<size_t>(set.markers[static_cast<size_t>(rows[k])])]);
+    dst.row(static_cast<Eigen::Index>(k)) =
+        frame_.xyz.row(point_of_marker_[static_cast<size_t>(set.markers[static_cast<size_t>(rows[k])])]);
   }
   auto fit = [&](const Eigen::MatrixX3d& d) {
     const RigidTransform t = fit_rigid(src, d, {});
     double r = 0.0;
-    for (Eigen::Index k = 0; k < src.rows(); ++k) r += (t.apply(src.row(k).transpose()) - d.row(k).transpose()).squaredNorm();
+    for (Eigen::Index k = 0; k < src.rows(); ++k)
+      r += (t.apply(src.row(k).transpose()) - d.row(k).transpose()).squaredNorm();
     return r;
   };
   double best = kExchangeRatio * now;
@@ -261,7 +267,8 @@ void Tracker::stage_structure(size_t set_index) {
     const Index hidden = st.ever ? std::abs(t_ - st.last_seen) : 0;
     recent[i] = st.ever && hidden <= kRecentFrames;
     if (recent[i]) {
-      const Eigen::Vector3d heading = st.has_vel ? Eigen::Vector3d(st.pos + st.vel * static_cast<double>(hidden)) : st.pos;
+      const Eigen::Vector3d heading =
+          st.has_vel ? Eigen::Vector3d(st.pos + st.vel * static_cast<double>(hidden)) : st.pos;
       q.known[i].push_back({heading, 0.0, track_gate_ * (1.0 + 0.5 * static_cast<double>(hidden))});
       // Where the distances fit two markers alike (a returning point wanted
       // by two hidden mates of a shank), the one whose own track heads
@@ -274,8 +281,8 @@ void Tracker::stage_structure(size_t set_index) {
     // within half as much again (soft tissue the fit's gate missed), not
     // anywhere the distances allow (a ghost beside the hidden marker).
     if (estimated_[static_cast<size_t>(missing[i])])
-      q.known[i].push_back({predicted_[static_cast<size_t>(missing[i])], 0.0,
-                            1.5 * fill_gate_of_[static_cast<size_t>(missing[i])]});
+      q.known[i].push_back(
+          {predicted_[static_cast<size_t>(missing[i])], 0.0, 1.5 * fill_gate_of_[static_cast<size_t>(missing[i])]});
     anchored = anchored || !q.known[i].empty();
     q.need[i] = std::min<int>(2, static_cast<int>(nbs[static_cast<size_t>(missing[i])].size()));
   }

@@ -61,7 +61,7 @@ struct Witness {
   std::array<std::int32_t, 3> last_fragments{};
   bool last_agreed = false;
   double size = 0.0, spread = 0.0;  // the agreeing frames' mean and sd; size 0: no witness
-  Moments stretch;                  // the open stretch's frames
+  Moments stretch;  // the open stretch's frames
 };
 
 struct Pair {
@@ -220,8 +220,8 @@ struct Candidate {
 
 // The one unlabeled point of frame f, on a fragment, at the pair's length
 // (within the tolerance) from slot s; -1 when none or several.
-Index free_mate(const PointFrames& take, const std::int32_t* fragments, const std::int32_t* labels, Index f,
-                Index s, double length, double tolerance) {
+Index free_mate(const PointFrames& take, const std::int32_t* fragments, const std::int32_t* labels, Index f, Index s,
+                double length, double tolerance) {
   const Eigen::Vector3d x = take.at(f, s);
   Index found = -1;
   for (Index q = 0; q < take.points; ++q) {
@@ -331,9 +331,9 @@ int exchange_witnessed_stretches(const BodyModel& body, const PointFrames& take,
   for (Pair& p : pairs)
     if (p.told_apart) p.witnesses.clear();
   for (Pair& p : pairs)
-    p.witnesses.erase(std::remove_if(p.witnesses.begin(), p.witnesses.end(),
-                                     [&](size_t w) { return witnesses[w].size == 0.0; }),
-                      p.witnesses.end());
+    p.witnesses.erase(
+        std::remove_if(p.witnesses.begin(), p.witnesses.end(), [&](size_t w) { return witnesses[w].size == 0.0; }),
+        p.witnesses.end());
 
   std::vector<Candidate> found;
   auto close = [&](size_t k, Index end) {

@@ -12,8 +12,8 @@ SomError som_error(const Labeling& labeling, const PointFrames& points, int max_
   if (max_iterations < 1) throw InvalidArgument("max_iterations must be at least 1");
   if (labeling.frames != points.frames || labeling.points != points.points)
     throw InvalidArgument("the labeling is for (" + std::to_string(labeling.frames) + ", " +
-                          std::to_string(labeling.points) + ") points, the take has (" +
-                          std::to_string(points.frames) + ", " + std::to_string(points.points) + ")");
+                          std::to_string(labeling.points) + ") points, the take has (" + std::to_string(points.frames) +
+                          ", " + std::to_string(points.points) + ")");
   if (labeling.positions.size() != static_cast<size_t>(labeling.frames * labeling.markers * 3))
     throw InvalidArgument("the error metric needs the labeling's positions (the neurons of every frame)");
 

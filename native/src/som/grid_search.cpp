@@ -42,8 +42,7 @@ SomGrid som_grid_search(const SkeletonModel& model, const PointFrames& points, c
           };
         const double err = som_error(som_label(model, points, p, seed, inner), points, p.max_iterations).mean;
         grid.errors.push_back(err);
-        if (std::isfinite(err) && err < best)
-          best = err, grid.best_epsilon = e, grid.best_sigma = s, grid.best_lpm = l;
+        if (std::isfinite(err) && err < best) best = err, grid.best_epsilon = e, grid.best_sigma = s, grid.best_lpm = l;
         ++cell;
       }
   return grid;

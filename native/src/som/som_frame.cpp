@@ -7,8 +7,7 @@
 
 namespace mocaplabel {
 
-SomTree::SomTree(const SkeletonModel& model)
-    : parents(model.marker_parents()), rest_lengths(model.rest_lengths()) {
+SomTree::SomTree(const SkeletonModel& model) : parents(model.marker_parents()), rest_lengths(model.rest_lengths()) {
   // Sorting by depth puts every parent before its children.
   const int n = static_cast<int>(parents.size());
   std::vector<int> depth(n, 0);

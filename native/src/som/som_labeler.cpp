@@ -18,8 +18,8 @@ Positions frame_cloud(const PointFrames& points, Index frame) {
   return cloud;
 }
 
-Labeling som_label(const SkeletonModel& model, const PointFrames& points, const SomParams& params,
-                   std::uint64_t seed, const ProgressFn& progress) {
+Labeling som_label(const SkeletonModel& model, const PointFrames& points, const SomParams& params, std::uint64_t seed,
+                   const ProgressFn& progress) {
   params.validate();
   require_points(points);
   if (model.marker_count() < 1) throw InvalidArgument("the skeleton model has no markers");

@@ -11,11 +11,11 @@ namespace mocaplabel {
 
 struct Labeling {
   Index frames = 0;
-  Index points = 0;   // slots per frame, as in the input
+  Index points = 0;  // slots per frame, as in the input
   Index markers = 0;  // markers of the skeleton model
-  std::vector<std::int32_t> labels;      // (frames, points): marker index, -1 = unlabeled or no point
-  std::vector<float> confidence;         // (frames, points): in [0, 1], 0 where unlabeled
-  std::vector<float> positions;          // (frames, markers, 3): fitted marker positions (SOM neurons)
+  std::vector<std::int32_t> labels;  // (frames, points): marker index, -1 = unlabeled or no point
+  std::vector<float> confidence;  // (frames, points): in [0, 1], 0 where unlabeled
+  std::vector<float> positions;  // (frames, markers, 3): fitted marker positions (SOM neurons)
   std::vector<std::int32_t> iterations;  // (frames): adaptation iterations used (0 where not iterative)
 
   Labeling() = default;

@@ -12,16 +12,16 @@
 namespace mocaplabel::io {
 
 struct Capture {
-  std::vector<std::string> labels;        // one name per column
+  std::vector<std::string> labels;  // one name per column
   std::vector<std::string> descriptions;  // empty, or one per column (C3D POINT:DESCRIPTIONS)
   Index frames = 0;
   Index columns = 0;
-  double rate = 0.0;                // samples per second
-  std::int64_t first_frame = 1;     // number of the first frame in the file
-  std::vector<float> xyz;           // (frames, columns, 3) metres, NaN = missing sample
-  std::vector<float> residuals;     // empty, or (frames, columns); negative = missing
-  char up_axis = 'Z';               // 'Y' or 'Z', as the file gives it
-  std::string units = "mm";         // length unit of the source file; writers use it ("mm" or "m")
+  double rate = 0.0;  // samples per second
+  std::int64_t first_frame = 1;  // number of the first frame in the file
+  std::vector<float> xyz;  // (frames, columns, 3) metres, NaN = missing sample
+  std::vector<float> residuals;  // empty, or (frames, columns); negative = missing
+  char up_axis = 'Z';  // 'Y' or 'Z', as the file gives it
+  std::string units = "mm";  // length unit of the source file; writers use it ("mm" or "m")
 };
 
 // A sampling rate in Hz that a file may carry: above 0 and at most a megahertz.

@@ -18,9 +18,9 @@ namespace mocaplabel::robust {
 struct FitSet {
   int segment = -1;
   std::vector<int> markers;  // the segment's own markers, then the borrowed one (if any)
-  int own = 0;               // how many of `markers` belong to the segment
-  Eigen::MatrixX3d shape;    // reference positions of `markers` (template metres, any frame)
-  Eigen::MatrixXd lengths;   // pairwise reference distances of `markers`
+  int own = 0;  // how many of `markers` belong to the segment
+  Eigen::MatrixX3d shape;  // reference positions of `markers` (template metres, any frame)
+  Eigen::MatrixXd lengths;  // pairwise reference distances of `markers`
   // How far each distance across the joint was seen to vary about its length
   // in the take (empty until measured): a hip flexing moves the thigh
   // markers towards the ASIS by more than any share of the length.

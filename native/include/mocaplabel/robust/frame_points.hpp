@@ -12,7 +12,7 @@ namespace mocaplabel::robust {
 
 struct FramePoints {
   std::vector<Index> slots;  // slot of each row
-  Eigen::MatrixX3d xyz;      // one row per present point
+  Eigen::MatrixX3d xyz;  // one row per present point
   Index size() const { return static_cast<Index>(slots.size()); }
 };
 

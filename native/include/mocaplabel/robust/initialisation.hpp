@@ -15,9 +15,9 @@ namespace mocaplabel::robust {
 
 struct InitResult {
   std::vector<int> point_of_marker;  // per marker: row of the frame's points, or -1
-  Eigen::MatrixX3d fitted;           // per marker: fitted position (metres)
-  double scale = 1.0;                // subject size / template size
-  double cost = 1.0;                 // mean truncated squared residual / gate^2, in [0, 1]
+  Eigen::MatrixX3d fitted;  // per marker: fitted position (metres)
+  double scale = 1.0;  // subject size / template size
+  double cost = 1.0;  // mean truncated squared residual / gate^2, in [0, 1]
   int assigned = 0;
 };
 

@@ -21,7 +21,6 @@ namespace mocaplabel::robust {
 // cells are set to 0. noise: distance (m) below which residuals tell nothing.
 // Returns the number of (frame, segment) decisions taken.
 long prefer_sweep_by_shape(const BodyModel& body, const PointFrames& take, const std::int32_t* labels,
-                           float* confidence, const std::int32_t* other_labels, float* other_confidence,
-                           double noise);
+                           float* confidence, const std::int32_t* other_labels, float* other_confidence, double noise);
 
 }  // namespace mocaplabel::robust

@@ -14,8 +14,8 @@ namespace mocaplabel::robust {
 struct StructureQuery {
   struct Constraint {
     Eigen::Vector3d at;  // a labeled marker's point
-    double length;       // reference distance to it
-    double tolerance;    // allowed error of that distance
+    double length;  // reference distance to it
+    double tolerance;  // allowed error of that distance
     // > 0: between assignments that label as many markers, this distance's
     // error on this scale also counts (a track's own prediction error is far
     // tighter than the hard tolerance); the reported quality keeps the
@@ -26,13 +26,13 @@ struct StructureQuery {
   // Between missing markers i and j: reference distance and tolerance
   // (tolerance <= 0: no constraint between them).
   Eigen::MatrixXd pair_length, pair_tolerance;
-  std::vector<int> need;         // per missing marker: distances that must support it
+  std::vector<int> need;  // per missing marker: distances that must support it
   std::vector<int> free_points;  // candidate rows of the frame's points
-  int node_limit = 20000;        // bounds the search on crowded frames
+  int node_limit = 20000;  // bounds the search on crowded frames
 };
 
 struct StructureMatch {
-  std::vector<int> point;       // per missing marker: frame row or -1
+  std::vector<int> point;  // per missing marker: frame row or -1
   std::vector<double> quality;  // per missing marker: 1 - mean squared normalised error, in (0, 1]
 };
 

@@ -13,7 +13,7 @@ namespace mocaplabel::robust {
 
 struct FrameRange {
   Index begin = 0;  // first frame
-  Index end = 0;    // one past the last frame
+  Index end = 0;  // one past the last frame
 };
 
 // Per frame, 1 where it is lost: fewer points than `share` times the take's

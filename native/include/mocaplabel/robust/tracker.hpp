@@ -61,7 +61,7 @@ class Tracker {
     Index last_seen = -1;
     bool has_vel = false;
     bool ever = false;
-    double err2 = -1.0;         // running mean squared prediction error (m^2), -1 = none yet
+    double err2 = -1.0;  // running mean squared prediction error (m^2), -1 = none yet
     std::int32_t fragment = -1;  // fragment of the point it had when last seen
   };
 
@@ -104,7 +104,7 @@ class Tracker {
   FramePoints frame_;
   std::vector<int> point_of_marker_;  // row in frame_ or -1
   std::vector<int> marker_of_point_;  // marker or -1
-  std::vector<float> conf_;           // per marker, this frame
+  std::vector<float> conf_;  // per marker, this frame
   std::vector<Eigen::Vector3d> estimate_;  // per marker: where it is thought to be
   std::vector<char> estimated_;
   std::vector<double> fill_gate_of_;  // per marker: gate of this frame's rigid-fit prediction (if estimated_)
@@ -114,9 +114,10 @@ class Tracker {
     Index length = 0;
     bool structural = false;
     std::vector<Index> cells;  // cells labeled while unconfirmed
-    MarkerState before;        // the marker's track before the run began
+    MarkerState before;  // the marker's track before the run began
   };
-  std::vector<Run> runs_;  // per marker: its current run of labeled frames  // matched by its own track (stage A) this frame            // estimate_ set by a prediction this frame
+  std::vector<Run> runs_;  // per marker: its current run of labeled frames  // matched by its own track (stage A) this
+                           // frame            // estimate_ set by a prediction this frame
   std::vector<std::int32_t> point_fragment_;
   std::vector<int> point_link_;  // per point: marker its fragment had in the previous frame, or -1
   std::vector<std::pair<std::int32_t, int>> prev_fragments_;  // (fragment, marker), sorted

@@ -11,7 +11,7 @@ namespace mocaplabel {
 
 struct SomError {
   std::vector<double> per_frame;  // (frames): NaN where a frame has no labeled point
-  double mean = 0.0;              // over the frames with a value; NaN when there are none
+  double mean = 0.0;  // over the frames with a value; NaN when there are none
 };
 
 // Eq. 2 per frame, E = sqrt((n / max_n)^2 + mean_i |x_i - s_i|): n the
