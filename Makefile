@@ -13,13 +13,15 @@ DEBIAN := $(shell cut -d. -f1 /etc/debian_version 2>/dev/null)
 CLANG_RT := libclang-rt-$(if $(filter 12,$(DEBIAN)),14,19)-dev
 # What the build, the tests and the benchmarks need from Debian: the C++ toolchain and
 # libraries, the system Python Debian's Blender runs (with numpy and pytest), Blender,
-# clang for the fuzzers, and the X and GL client libraries bpy loads even headless.
+# clang for the fuzzers, the X and GL client libraries bpy loads even headless, and a virtual
+# screen for the README's picture (make readme-image).
 APT_PACKAGES := cmake g++ make libeigen3-dev libopenexr-dev libgtest-dev \
                 python3-dev python3-venv python3-numpy python3-pytest blender clang $(CLANG_RT) \
-                libx11-6 libxi6 libxrender1 libxxf86vm1 libxfixes3 libxkbcommon0 libsm6 libgl1
+                libx11-6 libxi6 libxrender1 libxxf86vm1 libxfixes3 libxkbcommon0 libsm6 libgl1 \
+                xvfb xauth libgl1-mesa-dri
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps build test lint test-cpp test-python test-blender demo bench bench-blender fixtures fuzz sanitize clean
+.PHONY: all deps build test lint readme-image test-cpp test-python test-blender demo bench bench-blender fixtures fuzz sanitize clean
 
 all: build
 
@@ -63,6 +65,10 @@ test-blender:
 demo: build
 	$(PYTHON) -m mocaplabel demo
 	$(PYTHON) tools/addon_demo.py
+
+# docs/images/labeled_take.png: Debian's Blender in a real window under Xvfb, on the demo's scene.
+readme-image: demo
+	$(PYTHON) tools/readme_screenshot.py
 
 bench: build
 	$(PYTHON) bench/speed.py
