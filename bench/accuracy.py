@@ -31,13 +31,15 @@ lab labels name a pair of one segment the other way round from the same subject'
 the elbow for a wrist pair) is said so, with the distances, and scored in the static trial's
 naming; its static-template rows also print the score against the labels as recorded. "som*" is the SOM given a
 perfect start: its model is the take's own first frame (the true positions), which the paper's
-method needs and the static trials cannot give (it starts in the model's pose). Every scenario runs --seeds draws (default
+method needs and the static trials cannot give (it starts in the model's pose). Every scenario runs --seeds draws
+(default
 5: gaps, ghosts, noise and the shuffle drawn anew each time; draw 0 is the bench's historical one)
 and each row prints the worst draw, since one lucky draw says little. Printed per take, scenario
 and method: the share of visible marker samples labeled right, the share of frames with every
 label right, the share of marker samples labeled with a marker of the right segment ("segment
 right": tells exchanges inside a segment from worse errors), the share of ghost points that took a
-label, for "arm" ("lost") the share of the arm's (all) samples right from the 5th frame back on, and the seconds. The most frequent confusions
+label, for "arm" ("lost") the share of the arm's (all) samples right from the 5th frame back on, and the seconds.
+The most frequent confusions
 of each robust run follow (they show what is left, e.g. a pair labeled the other way round).
 Then the labeled C3D samples in DIR/c3d_samples (--sets c3d), with the marker sets written by hand
 from their labels in bench/markersets (physical markers only: no virtual points or model outputs):
@@ -69,6 +71,7 @@ from mocaplabel.markerset import load_markerset
 from mocaplabel.template import model_from_capture
 
 import label_convention
+import results_file
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 DEFAULT_DATA = ROOT.parent / "shared" / "data"
@@ -218,7 +221,7 @@ def confusions(labels, raw, names, top=4):
     wrong = present & (labels != raw.truth_labels)
     pairs = collections.Counter(zip(raw.truth_labels[wrong].tolist(), labels[wrong].tolist()))
     name = lambda i: names[i] if i >= 0 else "-"
-    return ", ".join(f"{name(t)}->{name(l)} {n}" for (t, l), n in pairs.most_common(top))
+    return ", ".join(f"{name(t)}->{name(got)} {n}" for (t, got), n in pairs.most_common(top))
 
 
 def label_and_score(kind, method, model, markerset, perturbed, truth, raw, present, arm, capture, names,
@@ -278,7 +281,7 @@ def print_row(row, name, kind, method, results, names):
     confused = sum((r["confused"] for r in results), collections.Counter())
     if method == "robust" and confused:
         name_of = lambda i: names[i] if i >= 0 else "-"
-        top = ", ".join(f"{name_of(t)}->{name_of(l)} {n}" for (t, l), n in confused.most_common(4))
+        top = ", ".join(f"{name_of(t)}->{name_of(got)} {n}" for (t, got), n in confused.most_common(4))
         print(f"{'':<48}most confused: {top}")
     if recorded:
         print(f"{'':<48}against the labels as recorded: {recorded[0]:.4f} markers, {recorded[1]:.4f} frames")
@@ -425,7 +428,16 @@ def main(argv=None) -> int:
                         help="also print, per method, a take x scenario matrix of the worst draws (markdown)")
     parser.add_argument("--seeds", type=int, default=5,
                         help="draws per scenario (default 5; each row prints the worst; 1 = the first draw only)")
+    parser.add_argument("--write-results", action="store_true",
+                        help="also write the tables (markdown, with the matrix) into bench/RESULTS.md")
     args = parser.parse_args(argv)
+    if args.write_results:
+        args.markdown = args.matrix = True
+    with results_file.recorded("accuracy", "Accuracy (bench/accuracy.py)", args.write_results):
+        return measure(args)
+
+
+def measure(args) -> int:
     global MARKDOWN
     MARKDOWN = args.markdown
     methods = [m for m in args.methods.split(",") if m]

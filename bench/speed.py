@@ -28,6 +28,7 @@ import numpy as np
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests" / "python"))  # the NumPy reading of the SOM
 
+import results_file  # noqa: E402
 import som_reference  # noqa: E402
 
 from mocaplabel import _core, scenarios, synthetic  # noqa: E402
@@ -112,7 +113,13 @@ def main(argv=None) -> int:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--long-frames", type=int, default=36000,
                         help="frames of the long take the robust labeler is also timed on (0: skip)")
+    parser.add_argument("--write-results", action="store_true", help="also write what it prints into bench/RESULTS.md")
     args = parser.parse_args(argv)
+    with results_file.recorded("speed", "Speed and memory (bench/speed.py)", args.write_results, fenced=True):
+        return measure(args)
+
+
+def measure(args) -> int:
 
     take = synthetic.make_take("full", frames=args.frames, seed=args.seed)
     raw = scenarios.make_raw(take.truth, np.random.default_rng(args.seed))
