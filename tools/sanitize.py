@@ -34,18 +34,24 @@ ASAN_OPTIONS = f"exitcode={REPORT_EXIT}:detect_leaks=0:strict_string_checks=1:de
 UBSAN_OPTIONS = f"exitcode={REPORT_EXIT}:halt_on_error=1:print_stacktrace=1"
 
 
-def asan_runtime() -> str:
-    """The ASan runtime the compiler links, to preload into Python (it must come first)."""
-    path = subprocess.run([os.environ.get("CXX", "g++"), "-print-file-name=libasan.so"], capture_output=True,
+def compiler_library(name: str) -> str:
+    path = subprocess.run([os.environ.get("CXX", "g++"), f"-print-file-name={name}"], capture_output=True,
                           text=True, check=True).stdout.strip()
     if not os.path.isfile(path):
-        raise SystemExit(f"the compiler's ASan runtime is missing ({path})")
+        raise SystemExit(f"the compiler's {name} is missing ({path})")
     return os.path.realpath(path)
+
+
+def preload() -> str:
+    """The ASan runtime, which must come first in an uninstrumented Python, and the C++
+    runtime beside it: ASan resolves the real __cxa_throw at start-up, before Python would
+    load libstdc++ with the module, and without it the first C++ exception stops the process."""
+    return f"{compiler_library('libasan.so')} {compiler_library('libstdc++.so')}"
 
 
 def python_environment(build: pathlib.Path) -> dict[str, str]:
     """The environment in which Python imports the sanitized module."""
-    return dict(os.environ, LD_PRELOAD=asan_runtime(), ASAN_OPTIONS=ASAN_OPTIONS, UBSAN_OPTIONS=UBSAN_OPTIONS,
+    return dict(os.environ, LD_PRELOAD=preload(), ASAN_OPTIONS=ASAN_OPTIONS, UBSAN_OPTIONS=UBSAN_OPTIONS,
                 PYTHONPATH=str(build / "python"))
 
 
@@ -114,7 +120,10 @@ def raw_cases(folder: pathlib.Path) -> list[tuple[str, pathlib.Path, list[str]]]
             rng = np.random.default_rng(draw)
             damaged = scenarios.random_gaps(truth, share=0.05, rng=rng)
             raw = scenarios.cut_fragments(scenarios.make_raw(damaged, rng, ghosts=3.0), cuts=20, rng=rng)
-            path = folder / f"{name.replace(' ', '_')}-{draw}.{'c3d' if draw == 1 else 'trc'}"
+            # The second draw as TRC where the take is Y-up: a TRC says nothing of its up axis and
+            # is read Y-up, as OpenSim writes it.
+            ext = "trc" if draw == 2 and capture.up_axis == "Y" else "c3d"
+            path = folder / f"{name.replace(' ', '_')}-{draw}.{ext}"
             io.write_capture(str(path), raw.as_capture(capture.rate, up_axis=capture.up_axis, rng=rng))
             cases.append((f"{name} draw {draw} ({raw.frames} frames, {raw.n_fragments} fragments)", path,
                           template_args))

@@ -31,7 +31,9 @@ struct Circle {
 
 Take make_take(const std::vector<Circle>& markers, double noise, unsigned seed) {
   std::mt19937 rng(seed);
-  std::normal_distribution<double> n(0.0, noise);
+  // Unit draws scaled by the noise: a normal distribution of spread 0 is undefined.
+  std::normal_distribution<double> unit(0.0, 1.0);
+  auto n = [&](std::mt19937& r) { return noise * unit(r); };
   Take take;
   take.points = static_cast<Index>(markers.size());
   take.xyz.resize(static_cast<size_t>(kFrames * take.points * 3));

@@ -164,10 +164,13 @@ void Tracker::stage_predicted(Index t, int dir) {
 
 double Tracker::track_own_gate(const MarkerState& s) const {
   // Each track's gate follows how well it has been predicted (a foot
-  // striking the ground needs more than a sternum), between half the
-  // marker spacing and the track_gate bound.
+  // striking the ground needs more than a sternum), up to the track_gate
+  // bound but never below half the marker spacing: where markers sit far
+  // apart for the body's height (a lower-body set), that floor is above the
+  // bound, and the floor holds (std::clamp with its bounds the wrong way
+  // round is undefined).
   const double floor_gate = 0.5 * body_.marker_spacing();
-  return s.err2 < 0.0 ? track_gate_ : std::clamp(5.0 * std::sqrt(s.err2), floor_gate, track_gate_);
+  return s.err2 < 0.0 ? track_gate_ : std::max(floor_gate, std::min(5.0 * std::sqrt(s.err2), track_gate_));
 }
 
 void Tracker::assign_components(const std::vector<int>& rows, int stage) {
