@@ -217,7 +217,9 @@ def _has_som():
 def test_panel_parameters_reach_the_native_method():
     scene = open_fixture("04_rig_with_markers")
     settings = set_up_label(scene, method="som")
-    settings.som.epsilon = 5.0  # outside (0, 1]: the native check must see the panel's value
+    settings.som.epsilon = 5.0
+    assert settings.som.epsilon == pytest.approx(1.0)  # the panel holds the native range's closed bound
+    settings.som.epsilon = 0.0  # outside (0, 1] at its open end: the native check must see the panel's value
     before = object_names()
     with pytest.raises(RuntimeError, match="epsilon"):
         bpy.ops.mocaplabel.label()
