@@ -109,6 +109,14 @@ def bpy_blender(version: str, python_version: str) -> Blender | None:
     return Blender(f"bpy {version}", python_version, str(env_python), is_module=True)
 
 
+def release_python(version: str) -> str:
+    """The Python a bpy release of BPY_RELEASES runs; SystemExit naming the releases for another."""
+    for release, python in BPY_RELEASES:
+        if release == version:
+            return python
+    raise SystemExit(f"bpy {version} is not one of {', '.join(r for r, _ in BPY_RELEASES)}")
+
+
 def current() -> Blender:
     """The Blender this test process was started in (set by run_blender_tests.py)."""
     text = os.environ.get(ENV_VAR)

@@ -42,5 +42,29 @@ def labeled_share_right(collection, truth_points, truth_names, times, tol=1e-4):
     return right / seen, wrong / max(right + wrong, 1)
 
 
+def write_raw_take(folder, frames: int, seed: int, gap_share: float = 0.0):
+    """The synthetic walk as a raw unlabeled capture (shuffled fragments, gaps where asked) in
+    folder/take.c3d and its marker-set template in folder/template.json; (take, take path, template path)."""
+    from mocap_labeler.mocaplabel import io, scenarios, synthetic
+
+    take = synthetic.make_take("full", frames=frames, rate=60.0, tpose_frames=20, seed=seed)
+    truth = scenarios.random_gaps(take.truth, share=gap_share, rng=1) if gap_share else take.truth
+    take_path, template_path = folder / "take.c3d", folder / "template.json"
+    io.write_capture(str(take_path), scenarios.make_raw(truth, rng=2).as_capture(60.0, rng=3))
+    synthetic.write_markerset_json(str(template_path), "full")
+    return take, take_path, template_path
+
+
+def exported_share_right(path, take):
+    """(the labeled file read back, the share of its samples that are their marker's true
+    positions to 1 mm): each marker column must hold that marker's trajectory."""
+    from mocap_labeler.mocaplabel import io
+
+    labeled = io.read_capture(str(path))
+    seen = labeled.present()
+    err = np.linalg.norm(labeled.points[seen] - take.truth[seen], axis=1)
+    return labeled, float((err < 1e-3).mean())
+
+
 def object_names():
     return sorted(ob.name for ob in bpy.data.objects)

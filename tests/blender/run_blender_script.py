@@ -27,13 +27,11 @@ def pick_blender(version: str | None) -> blenders.Blender:
         if blender is None:
             raise SystemExit("blender is not installed (make deps installs it)")
         return blender
-    for release, python in blenders.BPY_RELEASES:
-        if release == version:
-            blender = blenders.bpy_blender(release, python)
-            if blender is None:
-                raise SystemExit(f"bpy {release} needs Python {python}, which this machine lacks")
-            return blender
-    raise SystemExit(f"bpy {version} is not one of {[r for r, _ in blenders.BPY_RELEASES]}")
+    python = blenders.release_python(version)
+    blender = blenders.bpy_blender(version, python)
+    if blender is None:
+        raise SystemExit(f"bpy {version} needs Python {python}, which this machine lacks")
+    return blender
 
 
 def main(argv: list[str]) -> int:

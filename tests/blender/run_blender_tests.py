@@ -41,15 +41,17 @@ def wanted_blenders(only: list[str]) -> tuple[list[blenders.Blender], list[str]]
             problems.append("Debian's blender is not installed (make deps installs it)")
         else:
             found.append(debian)
-    for version, python in blenders.BPY_RELEASES:
-        if only and version not in only:
-            continue
+    versions = [v for v in only if v != "debian"] if only else [v for v, _ in blenders.BPY_RELEASES]
+    for version in versions:
+        python = blenders.release_python(version)
         blender = blenders.bpy_blender(version, python)
-        if blender is None:
-            # Python 3.11 is on every machine of the project; newer ones may be missing.
-            (problems if python == "3.11" else print)(f"bpy {version}: no Python {python} on this machine")
-        else:
+        if blender is not None:
             found.append(blender)
+        elif python == blenders.python_envs.PROJECT_PYTHON:
+            # The project's Python is on every machine of the project; newer ones may be missing.
+            problems.append(f"bpy {version}: no Python {python} on this machine")
+        else:
+            print(f"bpy {version}: no Python {python} on this machine, left out")
     return found, problems
 
 

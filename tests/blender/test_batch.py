@@ -8,6 +8,7 @@ import pytest
 from blender_subprocess import run_batch, unzip_addon
 from conftest import FIXTURES
 from fixture_scenes import make_fixtures
+from label_checks import exported_share_right, write_raw_take
 
 RIG_SCENE = FIXTURES / "04_rig_with_markers.blend"
 
@@ -43,26 +44,16 @@ def test_label_scene_source_with_rig_and_export(user_scripts, tmp_path):
 
 
 def test_label_file_input_with_static_template(user_scripts, tmp_path):
-    from mocap_labeler.mocaplabel import io, scenarios, synthetic
-
-    take = synthetic.make_take("full", frames=90, rate=60.0, tpose_frames=20, seed=3)
-    raw = scenarios.make_raw(scenarios.random_gaps(take.truth, share=0.03, rng=1), rng=2)
-    capture = raw.as_capture(60.0, rng=3)
-    io.write_capture(str(tmp_path / "take.c3d"), capture)
-    synthetic.write_markerset_json(str(tmp_path / "template.json"), "full")
+    take, take_path, template = write_raw_take(tmp_path, frames=90, seed=3, gap_share=0.03)
     out, c3d = tmp_path / "out.blend", tmp_path / "labeled.c3d"
-    done = run_batch(["label", str(tmp_path / "take.c3d"), "-o", str(out), "--template",
-                      str(tmp_path / "template.json"), "--export", str(c3d)], user_scripts, cwd=tmp_path)
+    done = run_batch(["label", str(take_path), "-o", str(out), "--template", str(template), "--export", str(c3d)],
+                     user_scripts, cwd=tmp_path)
     assert done.returncode == 0, done.stderr
-    labeled = io.read_capture(str(c3d))
+    labeled, right = exported_share_right(c3d, take)
     assert labeled.labels == list(take.markerset.marker_names)
     assert labeled.frames == 90 and labeled.rate == pytest.approx(60.0)
-    # Labeled right: each marker column holds that marker's true positions.
-    truth = take.truth
-    seen = labeled.present()
-    err = np.linalg.norm(labeled.points[seen] - truth[seen], axis=1)
-    assert (err < 1e-3).mean() > 0.95
-    assert seen.mean() > 0.9
+    assert right > 0.95
+    assert labeled.present().mean() > 0.9
 
 
 def test_usage_errors_exit_2_with_the_reason(user_scripts, tmp_path):

@@ -11,6 +11,7 @@ import pytest
 
 from blender_subprocess import addon_zip, run_code
 from fixture_scenes import assert_same_points, make_fixtures
+from label_checks import exported_share_right, write_raw_take
 from mocap_labeler import compat, scene_write
 from mocap_labeler.scene_sources import capture_from_source
 
@@ -134,11 +135,7 @@ def test_zip_installs_as_an_extension_and_labels_in_batch(tmp_path):
     """Blender 4.2+: Install from Disk puts the zip (it holds blender_manifest.toml)
     in the user extension repository as bl_ext.user_default.mocap_labeler; the
     batch command then runs under that name."""
-    from mocap_labeler.mocaplabel import io, scenarios, synthetic
-
-    take = synthetic.make_take("full", frames=60, rate=60.0, tpose_frames=20, seed=4)
-    io.write_capture(str(tmp_path / "take.c3d"), scenarios.make_raw(take.truth, rng=2).as_capture(60.0, rng=3))
-    synthetic.write_markerset_json(str(tmp_path / "template.json"), "full")
+    take, take_path, template = write_raw_take(tmp_path, frames=60, seed=4)
     user = tmp_path / "user"
     user.mkdir()
     install = (
@@ -153,10 +150,8 @@ def test_zip_installs_as_an_extension_and_labels_in_batch(tmp_path):
     assert done.returncode == 0, done.stderr + done.stdout
     out, c3d = tmp_path / "out.blend", tmp_path / "labeled.c3d"
     batch = "import bl_ext.user_default.mocap_labeler.batch as b; b.main()"
-    done = run_code(batch, user, ["label", str(tmp_path / "take.c3d"), "-o", str(out), "--template",
-                                  str(tmp_path / "template.json"), "--export", str(c3d)])
+    done = run_code(batch, user, ["label", str(take_path), "-o", str(out), "--template", str(template),
+                                  "--export", str(c3d)])
     assert done.returncode == 0, done.stderr + done.stdout
-    labeled = io.read_capture(str(c3d))
-    seen = labeled.present()
-    err = np.linalg.norm(labeled.points[seen] - take.truth[seen], axis=1)
-    assert labeled.labels == list(take.markerset.marker_names) and (err < 1e-3).mean() > 0.95
+    labeled, right = exported_share_right(c3d, take)
+    assert labeled.labels == list(take.markerset.marker_names) and right > 0.95
