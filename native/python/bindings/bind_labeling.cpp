@@ -48,7 +48,24 @@ void define_labeling(py::module_& m) {
             auto& l = self.cast<const Labeling&>();
             return view(l.iterations, {l.frames}, self);
           },
-          "(frames,) int32: adaptation iterations used per frame (0 for non-iterative methods).");
+          "(frames,) int32: adaptation iterations used per frame (0 for non-iterative methods).")
+      .def_property_readonly(
+          "stage_names",
+          [](const Labeling& l) {
+            py::list names;
+            for (const auto& n : l.stage_names) names.append(n);
+            return names;
+          },
+          "Names of the stages that ran (the robust method with trace_stages), else empty.")
+      .def_property_readonly(
+          "changed_by",
+          [](py::object self) {
+            auto& l = self.cast<const Labeling&>();
+            py::ssize_t rows = l.changed_by.empty() ? 0 : l.frames;
+            return view(l.changed_by, {rows, l.points}, self);
+          },
+          "(frames, points) int8: index into stage_names of the stage that last changed each label, -1 where "
+          "none did; (0, points) unless traced.");
 }
 
 }  // namespace mocaplabel::bindings

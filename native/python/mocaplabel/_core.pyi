@@ -42,6 +42,8 @@ class Labeling:
     confidence: np.ndarray   # (frames, points) float32 in [0, 1]
     positions: np.ndarray    # (frames, markers, 3) float32, or (0, markers, 3)
     iterations: np.ndarray   # (frames,) int32
+    stage_names: list[str]   # robust with trace_stages: the stages that ran, else []
+    changed_by: np.ndarray   # (frames, points) int8 index into stage_names, -1 = none; or (0, points)
 
 # --- som --------------------------------------------------------------------
 class SomParams:
@@ -111,6 +113,9 @@ class RobustParams:
     backward_pass: bool  # default True
     refine_geometry: bool  # default True
     rigid_fragments: bool  # default True
+    symmetry_check: bool  # default True
+    handedness_check: bool  # default True
+    neighbour_check: bool  # default True
     mirror_check: bool  # default True
     chain_check: bool  # default True
     pair_check: bool  # default True
@@ -120,6 +125,7 @@ class RobustParams:
     fragment_vote: bool  # default True
     cut_swaps: bool  # default True
     min_confidence: float  # default 0.0
+    trace_stages: bool  # default False
     # </params>
     @staticmethod
     def table() -> list[dict]: ...

@@ -24,6 +24,8 @@
 #include "mocaplabel/robust/take_pieces.hpp"
 #include "mocaplabel/robust/tracker.hpp"
 #include "mocaplabel/robust/witness_check.hpp"
+#include "piece_state.hpp"
+#include "stage_trace.hpp"
 
 namespace mocaplabel::robust {
 namespace {
@@ -38,11 +40,6 @@ constexpr Index kRigidMinFrames = 20;
 // Lost frames in a row that cut the take (take_pieces): a frame or two with
 // most markers gone is bridged by the tracker; longer, every piece starts anew.
 constexpr Index kMinLostRun = 3;
-
-struct Start {
-  Index frame = -1;
-  InitResult init;
-};
 
 // The init candidates: in each of n equal windows of the take, the frame
 // with the most points; the candidate whose template fit is cheapest wins.
@@ -83,17 +80,16 @@ void write_start(const Start& start, const PointFrames& take, double gate, std::
 
 // One sweep: forward from `from` to `to_fwd` and backward from `from` to `to_bwd`
 // (inclusive), starting from the labels already in `out` at `from`.
-void sweep(Tracker& tracker, Index from, Index to_fwd, Index to_bwd, const SweepOutput& out, ProgressReporter& progress,
-           Index& done) {
+void sweep(Tracker& tracker, Index from, Index to_fwd, Index to_bwd, const SweepOutput& out, PieceState& s) {
   tracker.seed(from, +1, out);
   for (Index t = from + 1; t <= to_fwd; ++t) {
     tracker.step(t, +1, out);
-    progress.update(++done);
+    s.progress.update(++s.done);
   }
   tracker.seed(from, -1, out);
   for (Index t = from - 1; t >= to_bwd; --t) {
     tracker.step(t, -1, out);
-    progress.update(++done);
+    s.progress.update(++s.done);
   }
 }
 
@@ -105,72 +101,125 @@ RigidFragmentOptions rigid_options(const RobustParams& params, const BodyModel& 
   return rigid;
 }
 
-// One piece of the take (see take_pieces): its own start, the first sweep
-// both ways, the take-level exchange checks, the subject's geometry and the
-// second sweep, merged into labels/conf (the piece's rows of the take's arrays).
-// `seen`: the piece's frames from its first to its last one that is not lost
-// (piece frame numbers, see seen_span).
-void label_piece(const BodyModel& templ, const PointFrames& take, const std::int32_t* fragments, FrameRange seen,
-                 const RobustParams& params, const Eigen::Vector3d& up, int n_markers, std::int32_t* labels,
-                 float* conf, float* positions, ProgressReporter& progress, Index& done) {
-  const double init_gate = params.fill_gate * templ.height();
-  const Start start = choose_start(templ, take, up, init_gate, params.init_candidates);
-  ++done;
-  if (start.frame < 0) return;  // no frame with three points: nothing to label
+// ---- The stages of one piece, in the order they run (kPieceStages). ----
 
-  BodyModel body = templ;
-  body.scale_shapes(start.init.scale);
-  // The template at the subject's size, before any measuring: the stretch
-  // checks' lengths must not come from labels they may find exchanged.
-  const BodyModel scaled = body;
-  SweepOutput first{labels, conf, positions};
-  write_start(start, take, init_gate, first.labels, first.confidence);
-  {
-    Tracker tracker(body, templ, take, fragments, params, up);
-    sweep(tracker, start.frame, take.frames - 1, 0, first, progress, done);
-  }
-  exchange_mirrored_labels(body, take, first.labels);
-  exchange_by_handedness(body, take, first.labels);
-  exchange_by_neighbours(body, take, first.labels, params.length_tolerance * body.height(), params.length_slack);
-  if (params.mirror_check) exchange_by_chirality(body, take, first.labels);
+void find_start(PieceState& s) {
+  s.start = choose_start(s.templ, s.take, s.up, s.init_gate(), s.params.init_candidates);
+  ++s.done;
+  if (!s.found()) return;  // no frame with three points: nothing to label
+  s.body.scale_shapes(s.start.init.scale);
+  s.scaled = s.body;
+  write_start(s.start, s.take, s.init_gate(), s.labels, s.confidence);
+}
 
-  if (params.backward_pass && take.frames > 1) {
-    if (params.rigid_fragments && fragments)
-      adopt_rigid_fragments(body, take, fragments, rigid_options(params, body), first.labels, first.confidence);
-    if (params.refine_geometry)
-      measure_subject_geometry(body, take, first.labels, first.confidence, kGeometryConfidence);
-    const size_t cells = static_cast<size_t>(take.frames * take.points);
-    std::vector<std::int32_t> labels2(labels, labels + cells);
-    std::vector<float> conf2(conf, conf + cells);
-    SweepOutput second{labels2.data(), conf2.data(), nullptr};
-    Tracker tracker(body, templ, take, fragments, params, up);
-    tracker.set_check_exchanges(params.refine_geometry);
-    // Each frame is now reached from the other side: frames after the start
-    // from the last seen frame back, frames before it from the first seen one
-    // on. Not from a lost frame at the piece's end: the few labels the first
-    // sweep kept there would seed the whole second sweep with a guess.
-    const Index last = seen.begin < 0 ? take.frames - 1 : seen.end - 1;
-    const Index first_seen = seen.begin < 0 ? 0 : seen.begin;
-    for (Index f : {first_seen, last})
-      if (f != start.frame) drop_doubtful_seed_labels(templ, take, f, up, init_gate, labels2.data(), conf2.data());
-    if (start.frame < last) sweep(tracker, last, last, start.frame + 1, second, progress, done);
-    if (start.frame > first_seen) sweep(tracker, first_seen, start.frame - 1, first_seen, second, progress, done);
-    // Residuals below a tenth of the length tolerance per marker are noise.
-    if (params.shape_merge)
-      prefer_sweep_by_shape(body, take, labels, conf, labels2.data(), conf2.data(),
-                            0.1 * params.length_tolerance * body.height());
-    merge_sweeps(take.frames, take.points, n_markers, labels, conf, labels2.data(), conf2.data());
+void first_sweep(PieceState& s) {
+  Tracker tracker(s.body, s.templ, s.take, s.fragments, s.params, s.up);
+  sweep(tracker, s.start.frame, s.take.frames - 1, 0, SweepOutput{s.labels, s.confidence, s.positions}, s);
+}
+
+void mirrored_labels(PieceState& s) { exchange_mirrored_labels(s.body, s.take, s.labels); }
+void handedness(PieceState& s) { exchange_by_handedness(s.body, s.take, s.labels); }
+void neighbours(PieceState& s) {
+  exchange_by_neighbours(s.body, s.take, s.labels, s.tolerance(), s.params.length_slack);
+}
+void chirality(PieceState& s) { exchange_by_chirality(s.body, s.take, s.labels); }
+
+void adopt_fragments(PieceState& s, const BodyModel& body) {
+  if (s.fragments)
+    adopt_rigid_fragments(body, s.take, s.fragments, rigid_options(s.params, s.body), s.labels, s.confidence);
+}
+void rigid_fragments_first(PieceState& s) {
+  if (s.two_sweeps()) adopt_fragments(s, s.body);
+}
+
+void measure_subject(PieceState& s) {
+  if (s.two_sweeps()) measure_subject_geometry(s.body, s.take, s.labels, s.confidence, kGeometryConfidence);
+}
+
+void second_sweep(PieceState& s) {
+  if (!s.two_sweeps()) return;
+  const size_t cells = static_cast<size_t>(s.take.frames * s.take.points);
+  s.labels2.assign(s.labels, s.labels + cells);
+  s.confidence2.assign(s.confidence, s.confidence + cells);
+  SweepOutput second{s.labels2.data(), s.confidence2.data(), nullptr};
+  Tracker tracker(s.body, s.templ, s.take, s.fragments, s.params, s.up);
+  tracker.set_check_exchanges(s.params.refine_geometry);
+  // Each frame is now reached from the other side: frames after the start
+  // from the last seen frame back, frames before it from the first seen one
+  // on. Not from a lost frame at the piece's end: the few labels the first
+  // sweep kept there would seed the whole second sweep with a guess.
+  const Index last = s.seen.begin < 0 ? s.take.frames - 1 : s.seen.end - 1;
+  const Index first_seen = s.seen.begin < 0 ? 0 : s.seen.begin;
+  for (Index f : {first_seen, last})
+    if (f != s.start.frame)
+      drop_doubtful_seed_labels(s.templ, s.take, f, s.up, s.init_gate(), s.labels2.data(), s.confidence2.data());
+  if (s.start.frame < last) sweep(tracker, last, last, s.start.frame + 1, second, s);
+  if (s.start.frame > first_seen) sweep(tracker, first_seen, s.start.frame - 1, first_seen, second, s);
+}
+
+void shape_merge(PieceState& s) {
+  // Residuals below a tenth of the length tolerance per marker are noise.
+  if (s.two_sweeps())
+    prefer_sweep_by_shape(s.body, s.take, s.labels, s.confidence, s.labels2.data(), s.confidence2.data(),
+                          0.1 * s.tolerance());
+}
+
+void merge(PieceState& s) {
+  if (!s.two_sweeps()) return;
+  merge_sweeps(s.take.frames, s.take.points, s.templ.marker_count(), s.labels, s.confidence, s.labels2.data(),
+               s.confidence2.data());
+  s.labels2 = {}, s.confidence2 = {};
+}
+
+void mirrored_frames(PieceState& s) { exchange_mirrored_frames(s.body, s.take, s.labels); }
+void chain(PieceState& s) {
+  exchange_chain_stretches(s.scaled, s.take, s.fragments, s.labels, s.tolerance(), s.params.length_slack);
+}
+void pairs(PieceState& s) {
+  exchange_set_stretches(s.scaled, s.take, s.fragments, s.labels, s.tolerance(), s.params.length_slack, &s.body);
+}
+void shifts(PieceState& s) {
+  undo_label_shifts(s.scaled, s.take, s.fragments, s.labels, s.confidence, s.tolerance(), s.params.length_slack);
+}
+// Once more on the final labels: a marker whose label sat on another
+// marker's point over the take (the bicep's point labeled elbow, the
+// elbow's own point free) takes the free fragment that keeps its distances.
+void rigid_fragments_last(PieceState& s) {
+  if (s.params.backward_pass) adopt_fragments(s, s.scaled);
+}
+
+struct PieceStage {
+  const char* name;
+  bool RobustParams::* enabled;  // null: always runs
+  void (*run)(PieceState&);
+};
+
+const PieceStage kPieceStages[] = {
+    {"start", nullptr, find_start},
+    {"first_sweep", nullptr, first_sweep},
+    {"symmetry_check", &RobustParams::symmetry_check, mirrored_labels},
+    {"handedness_check", &RobustParams::handedness_check, handedness},
+    {"neighbour_check", &RobustParams::neighbour_check, neighbours},
+    {"chirality_check", &RobustParams::mirror_check, chirality},
+    {"rigid_fragments", &RobustParams::rigid_fragments, rigid_fragments_first},
+    {"measure_subject", &RobustParams::refine_geometry, measure_subject},
+    {"second_sweep", &RobustParams::backward_pass, second_sweep},
+    {"shape_merge", &RobustParams::shape_merge, shape_merge},
+    {"merge_sweeps", nullptr, merge},
+    {"mirrored_frames", &RobustParams::mirror_check, mirrored_frames},
+    {"chain_check", &RobustParams::chain_check, chain},
+    {"pair_check", &RobustParams::pair_check, pairs},
+    {"shift_check", &RobustParams::shift_check, shifts},
+    {"rigid_fragments_last", &RobustParams::rigid_fragments, rigid_fragments_last},
+};
+
+void label_piece(PieceState& s, StageTrace& trace, size_t first_cell) {
+  const size_t cells = static_cast<size_t>(s.take.frames * s.take.points);
+  for (const PieceStage& stage : kPieceStages) {
+    if (stage.enabled && !(s.params.*stage.enabled)) continue;
+    if (stage.run != find_start && !s.found()) return;
+    trace.run(stage.name, s.labels, first_cell, cells, [&] { stage.run(s); });
   }
-  if (params.mirror_check) exchange_mirrored_frames(body, take, labels);
-  const double tolerance = params.length_tolerance * body.height();
-  if (params.chain_check) exchange_chain_stretches(scaled, take, fragments, labels, tolerance, params.length_slack);
-  if (params.pair_check) exchange_set_stretches(scaled, take, fragments, labels, tolerance, params.length_slack, &body);
-  if (params.shift_check) undo_label_shifts(scaled, take, fragments, labels, conf, tolerance, params.length_slack);
-  // Once more on the final labels: a marker whose label sat on another
-  // marker's point over the take (the bicep's point labeled elbow, the
-  // elbow's own point free) takes the free fragment that keeps its distances.
-  if (params.backward_pass && params.rigid_fragments && fragments)
-    adopt_rigid_fragments(scaled, take, fragments, rigid_options(params, body), labels, conf);
 }
 
 }  // namespace
@@ -197,6 +246,9 @@ Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const
   ProgressReporter progress(progress_fn, take.frames * passes);
   Eigen::Vector3d up = Eigen::Vector3d::Zero();
   up[up_axis] = 1.0;
+  StageTrace trace(params.trace_stages, cells);
+  std::int32_t* labels = out.labels.data();
+  float* confidence = out.confidence.data();
 
   const BodyModel templ(model);
   progress.update(0);
@@ -214,27 +266,34 @@ Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const
     const PointFrames part{take.point(piece.begin, 0), piece.end - piece.begin, take.points};
     FrameRange seen = seen_span(lost, piece);
     if (seen.begin >= 0) seen = {seen.begin - piece.begin, seen.end - piece.begin};
-    label_piece(templ, part, fragments ? fragments + offset : nullptr, seen, params, up, n_markers,
-                out.labels.data() + offset, out.confidence.data() + offset,
-                params.keep_positions ? out.positions.data() + piece.begin * n_markers * 3 : nullptr, progress, done);
+    PieceState state(
+        templ, part, fragments ? fragments + offset : nullptr, seen, params, up, labels + offset, confidence + offset,
+        params.keep_positions ? out.positions.data() + piece.begin * n_markers * 3 : nullptr, progress, done);
+    label_piece(state, trace, static_cast<size_t>(offset));
   }
   // Over the whole take: a fragment tracked through a lost stretch votes
   // across the pieces. Coexisting claims go first, so that a marker's own
   // trajectory, freed of a ghost that claimed the label beside it, takes the
   // label on its whole length.
   if (params.fragment_vote && fragments) {
-    drop_coexisting_claims(take, fragments, out.labels.data(), out.confidence.data());
-    vote_fragments(take.frames, take.points, n_markers, fragments, out.labels.data(), out.confidence.data(),
-                   !params.cut_swaps);
+    trace.run("coexisting_claims", labels, 0, cells,
+              [&] { drop_coexisting_claims(take, fragments, labels, confidence); });
+    trace.run("fragment_vote", labels, 0, cells, [&] {
+      vote_fragments(take.frames, take.points, n_markers, fragments, labels, confidence, !params.cut_swaps);
+    });
   }
   // On the voted labels, one per fragment: before the vote a pair's labels
   // can still alternate frame by frame where the sweeps differed, and a
   // witness's sign with them.
   if (params.witness_check)
-    exchange_witnessed_stretches(templ, take, fragments, out.labels.data(), params.length_tolerance * templ.height());
+    trace.run("witness_check", labels, 0, cells, [&] {
+      exchange_witnessed_stretches(templ, take, fragments, labels, params.length_tolerance * templ.height());
+    });
 
-  for (size_t c = 0; c < cells; ++c)
-    if (out.labels[c] >= 0 && out.confidence[c] < params.min_confidence) out.labels[c] = -1, out.confidence[c] = 0.0f;
+  trace.run("min_confidence", labels, 0, cells, [&] {
+    for (size_t c = 0; c < cells; ++c)
+      if (labels[c] >= 0 && confidence[c] < params.min_confidence) labels[c] = -1, confidence[c] = 0.0f;
+  });
   if (params.keep_positions)
     for (Index f = 0; f < take.frames; ++f)
       for (Index s = 0; s < take.points; ++s) {
@@ -243,6 +302,10 @@ Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const
         const float* p = take.point(f, s);
         std::copy(p, p + 3, out.positions.begin() + (f * n_markers + m) * 3);
       }
+  if (params.trace_stages) {
+    out.stage_names = trace.names();
+    out.changed_by = std::move(trace.changed_by());
+  }
   progress.update(take.frames * passes);
   return out;
 }

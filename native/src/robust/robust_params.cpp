@@ -38,6 +38,12 @@ const std::vector<ParamInfo<RobustParams>>& robust_param_table() {
       {"rigid_fragments", &P::rigid_fragments, 0, 0, false, false,
        "give a marker left unlabeled, or whose labels break its distances, the free fragment that keeps them "
        "(needs fragments)"},
+      {"symmetry_check", &P::symmetry_check, 0, 0, false, false,
+       "after the first sweep, undo exchanges of two markers of a segment its shape tells apart, over the take"},
+      {"handedness_check", &P::handedness_check, 0, 0, false, false,
+       "after the first sweep, undo exchanges that flip a segment's tetrahedra (with its parent's marker)"},
+      {"neighbour_check", &P::neighbour_check, 0, 0, false, false,
+       "after the first sweep, undo exchanges of a segment's two markers that break distances across joints"},
       // Where the template's distances cannot decide (another subject).
       {"mirror_check", &P::mirror_check, 0, 0, false, false,
        "undo exchanges of two markers of a segment that mirror it, by the signs of the tetrahedra of the template"},
@@ -57,6 +63,9 @@ const std::vector<ParamInfo<RobustParams>>& robust_param_table() {
       {"cut_swaps", &P::cut_swaps, 0, 0, false, false,
        "cut a fragment where its points show it swapped with another, for the tracker and the vote"},
       {"min_confidence", &P::min_confidence, 0, 1, false, false, "labels with a confidence below this are dropped"},
+      // Off by default: one byte per point and a copy of the labels while a stage runs.
+      {"trace_stages", &P::trace_stages, 0, 0, false, false,
+       "record which stage last changed each label (Labeling.changed_by, Labeling.stage_names)"},
   };
   return table;
 }

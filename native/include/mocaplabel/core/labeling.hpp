@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "mocaplabel/core/point_frames.hpp"
@@ -17,6 +18,11 @@ struct Labeling {
   std::vector<float> confidence;  // (frames, points): in [0, 1], 0 where unlabeled
   std::vector<float> positions;  // (frames, markers, 3): fitted marker positions (SOM neurons)
   std::vector<std::int32_t> iterations;  // (frames): adaptation iterations used (0 where not iterative)
+  // Asked for (the robust method's trace_stages): the stages that ran, and
+  // per cell (frames, points) the index of the stage that last changed its
+  // label, -1 where none did. Empty otherwise.
+  std::vector<std::string> stage_names;
+  std::vector<std::int8_t> changed_by;
 
   Labeling() = default;
   Labeling(Index frames_, Index points_, Index markers_)

@@ -23,6 +23,9 @@ struct RobustParams {
   bool backward_pass = true;
   bool refine_geometry = true;
   bool rigid_fragments = true;
+  bool symmetry_check = true;
+  bool handedness_check = true;
+  bool neighbour_check = true;
   bool mirror_check = true;
   bool chain_check = true;
   bool pair_check = true;
@@ -32,6 +35,7 @@ struct RobustParams {
   bool fragment_vote = true;
   bool cut_swaps = true;
   double min_confidence = 0.0;
+  bool trace_stages = false;
 };
 
 // Every member of RobustParams, in declaration order.
