@@ -12,16 +12,11 @@
 #include "mocaplabel/core/point_frames.hpp"
 #include "mocaplabel/core/progress.hpp"
 #include "mocaplabel/robust/body_model.hpp"
-#include "mocaplabel/robust/initialisation.hpp"
 #include "mocaplabel/robust/robust_params.hpp"
 #include "mocaplabel/robust/take_pieces.hpp"
+#include "start.hpp"
 
 namespace mocaplabel::robust {
-
-struct Start {
-  Index frame = -1;  // piece frame the body was found in, -1 = none
-  InitResult init;
-};
 
 struct PieceState {
   PieceState(const BodyModel& templ_, const PointFrames& take_, const std::int32_t* fragments_, FrameRange seen_,
