@@ -232,3 +232,145 @@ def test_cut_fragments_split_runs_where_the_marker_stays_seen(take):
         f, s = np.argwhere(cut.fragments == i)[0]
         marker = cut.truth_labels[f, s]
         assert f > 0 and marker in cut.truth_labels[f - 1]
+
+
+def lane_runs(tracks):
+    """(lane, start, stop) of every run of seen points in a (frames, lanes, 3) track array."""
+    seen = present(tracks)
+    return [(lane, a, b) for lane in range(tracks.shape[1]) for a, b in runs(seen[:, lane])]
+
+
+def test_drifting_ghosts_start_beside_a_marker_and_follow_it_with_a_drifting_offset(take):
+    before = take.truth.copy()
+    ghosts = scenarios.drifting_ghosts(take.truth, n_per_frame=2.5, rng=4, min_dist=0.04, max_dist=0.20,
+                                       min_len=3, max_len=30)
+    np.testing.assert_array_equal(take.truth, before)
+    assert 2.0 < present(ghosts).sum(axis=1).mean() < 3.0
+    found = lane_runs(ghosts)
+    inside = [b - a for _, a, b in found if a > 0 and b < take.truth.shape[0]]
+    assert min(inside) >= 3 and max(b - a for _, a, b in found) <= 30 and 10 < np.mean(inside) < 23
+    drifted = 0
+    for lane, a, b in found:
+        # one marker stays 4-20 cm from the ghost over its whole run: the one it started beside
+        d = np.linalg.norm(take.truth[a:b] - ghosts[a:b, lane][:, None], axis=2)
+        beside = ((d >= 0.04 - 1e-5) & (d <= 0.20 + 1e-5)).all(axis=0)
+        assert beside.any()
+        m = int(np.flatnonzero(beside)[0])
+        offsets = ghosts[a:b, lane] - take.truth[a:b, m]
+        drifted += b - a >= 10 and np.linalg.norm(offsets - offsets[0], axis=1).max() > 0.005
+    assert drifted >= 0.8 * sum(b - a >= 10 for _, a, b in found)  # not riding at a fixed offset
+    again = scenarios.drifting_ghosts(take.truth, n_per_frame=2.5, rng=4)
+    np.testing.assert_array_equal(again, ghosts)
+
+
+def test_drifting_ghost_holds_its_hidden_markers_last_place():
+    truth = np.zeros((40, 1, 3), np.float32)
+    truth[:, 0, 0] = np.arange(40) * 0.01           # a marker moving 1 cm a frame, hidden from frame 5
+    truth[5:] = np.nan
+    for seed in range(50):  # the first draw whose ghost starts while the marker is seen and outlives it
+        ghosts = scenarios.drifting_ghosts(truth, n_per_frame=0.5, rng=seed, min_len=20, max_len=20, drift=0.0)
+        lane, a, b = next(((lane, a, b) for lane, a, b in lane_runs(ghosts) if a < 5 < b), (None, 0, 0))
+        if lane is not None:
+            break
+    assert lane is not None
+    moved = np.linalg.norm(np.diff(ghosts[a:b, lane], axis=0), axis=1)
+    np.testing.assert_allclose(moved[: 4 - a], 0.01, atol=1e-6)      # follows while the marker is seen
+    np.testing.assert_allclose(moved[4 - a:], 0.0, atol=1e-6)        # then stays where it was last seen
+
+
+def test_static_reflections_stay_put_far_from_the_body(take):
+    before = take.truth.copy()
+    far = scenarios.static_reflections(take.truth, n_per_frame=3.0, rng=5, min_dist=0.5, max_dist=3.0,
+                                       min_len=10, max_len=40, up_axis="Z")
+    np.testing.assert_array_equal(take.truth, before)
+    assert 2.4 < present(far).sum(axis=1).mean() < 3.6
+    floor = np.nanmin(take.truth[..., 2])
+    found = lane_runs(far)
+    assert min(b - a for _, a, b in found if a > 0 and b < take.truth.shape[0]) >= 10
+    distances = []
+    for lane, a, b in found:
+        np.testing.assert_array_equal(far[a:b, lane], np.broadcast_to(far[a, lane], (b - a, 3)))  # fixed
+        distances.append(np.linalg.norm(far[a, lane] - take.truth[a].mean(axis=0)))
+        assert far[a, lane, 2] >= floor - 1e-6
+    assert len(distances) >= 30 and 0.5 - 1e-5 <= min(distances) < 1.0 and 2.5 < max(distances) <= 3.0 + 1e-5
+    default = scenarios.static_reflections(take.truth, 0.5, rng=5)
+    assert np.mean([b - a for _, a, b in lane_runs(default)]) >= 60 or default.shape[0] < 120
+
+
+def test_ghost_kinds_stack_into_one_raw_take(take):
+    rng = np.random.default_rng(8)
+    ghosts = np.concatenate([scenarios.drifting_ghosts(take.truth, 2.5, rng),
+                             scenarios.static_reflections(take.truth, 0.5, rng)], axis=1)
+    raw = scenarios.make_raw(take.truth, rng, ghosts=ghosts)
+    points = present(raw.points)
+    assert 2.4 < (points & (raw.truth_labels < 0)).sum(axis=1).mean() < 3.6
+
+
+def test_cut_runs_cut_marker_fragments_into_pieces_of_the_asked_mean_length(take):
+    rng = np.random.default_rng(9)
+    raw = scenarios.make_raw(take.truth, rng, ghosts=scenarios.drifting_ghosts(take.truth, 2.0, rng))
+    ghost_samples = {int(i): set(zip(*np.nonzero(raw.fragments == i)))
+                     for i in np.flatnonzero(raw.fragment_truth < 0)}
+    for mean, low, high in [(20.0, 16.0, 22.0), (150.0, 80.0, 125.0)]:
+        # runs of 300 frames cut after each frame with chance 1/mean: pieces of 300 / (1 + 299 / mean) on average
+        cut = scenarios.cut_runs(raw, mean, rng)
+        np.testing.assert_array_equal(cut.points, raw.points)
+        np.testing.assert_array_equal(cut.truth_labels, raw.truth_labels)
+        np.testing.assert_array_equal(cut.fragments >= 0, raw.fragments >= 0)
+        ids = np.unique(cut.fragments[cut.fragments >= 0])
+        np.testing.assert_array_equal(ids, np.arange(cut.n_fragments))
+        first_frames, lengths, cut_ghosts = [], [], {}
+        for i in ids:
+            f, s = np.nonzero(cut.fragments == i)
+            assert np.array_equal(f, np.arange(f[0], f[0] + f.size))                # contiguous
+            assert (cut.truth_labels[f, s] == cut.fragment_truth[i]).all()           # one marker or ghost
+            assert np.unique(raw.fragments[f, s]).size == 1                          # inside one old run
+            first_frames.append(f[0])
+            if cut.fragment_truth[i] >= 0:
+                lengths.append(f.size)
+            else:
+                cut_ghosts[int(raw.fragments[f[0], s[0]])] = set(zip(f, s))
+        assert np.all(np.diff(first_frames) >= 0)                                    # numbered by first frame
+        assert low < np.mean(lengths) < high
+        assert cut_ghosts == ghost_samples                                           # ghosts stay whole
+    with pytest.raises(ValueError, match="mean_length"):
+        scenarios.cut_runs(raw, 0.5)
+
+
+def test_occlusions_hide_a_group_together_for_10_to_60_frames(take):
+    groups = [scenarios.segment_markers(take.markerset, [s]) for s in take.markerset.segment_names]
+    groups = [g for g in groups if g]
+    before = take.truth.copy()
+    for seed in range(5):
+        one = scenarios.occlusions(take.truth, share=1e-4, groups=groups, rng=seed)  # one occlusion (1 sample)
+        gone = ~present(one)
+        frames, markers = np.flatnonzero(gone.any(axis=1)), np.flatnonzero(gone.any(axis=0))
+        assert gone[frames[0]:frames[-1] + 1][:, markers].all() and gone.sum() == frames.size * markers.size
+        assert 10 <= frames.size <= 60
+        group = next(g for g in groups if markers[0] in g)
+        assert set(markers) <= set(group) and markers.size >= min(2, len(group))
+        near = scenarios.occlusions(take.truth, share=1e-4, rng=seed)  # a marker and its 1-4 nearest
+        assert 2 <= (~present(near)).any(axis=0).sum() <= 5
+    np.testing.assert_array_equal(take.truth, before)
+    many = scenarios.occlusions(take.truth, share=0.03, groups=groups, rng=7)
+    biggest = 60 * max(len(g) for g in groups)
+    assert 0.03 <= (~present(many)).mean() <= 0.03 + biggest / present(many).size
+    lengths = [b - a for m in range(many.shape[1]) for a, b in runs(~present(many)[:, m])]
+    assert min(lengths) >= 10
+
+
+def test_half_rate_and_mid_motion_start(take):
+    half = scenarios.every_other_frame(take.truth)
+    np.testing.assert_array_equal(half, take.truth[::2])
+    half[0] = 0.0
+    assert not np.array_equal(take.truth[0], half[0])              # a copy
+    starts = set()
+    for seed in range(20):
+        late = scenarios.start_mid_motion(take.truth, rng=seed)
+        first = take.truth.shape[0] - late.shape[0]
+        assert 75 <= first <= 150
+        np.testing.assert_array_equal(late, take.truth[first:])
+        starts.add(first)
+    assert len(starts) > 10
+    np.testing.assert_array_equal(scenarios.start_mid_motion(take.truth, rng=3),
+                                  scenarios.start_mid_motion(take.truth, rng=3))

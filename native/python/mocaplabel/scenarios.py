@@ -11,6 +11,15 @@ compose::
     t = remove_markers(t, segment_markers(markerset, ["upperarm_l", "forearm_l", "hand_l"]), 300, 240)
     raw = make_raw(t, rng, ghosts=make_ghosts(t, 3, rng))
 
+Beside these: ghost tracks that drift beside the body (``drifting_ghosts``) and
+fixed reflections off the room (``static_reflections``), stacked along the
+lanes axis for ``make_raw``; groups of markers hidden together
+(``occlusions``); the take at half rate (``every_other_frame``) or from a
+random frame in mid-motion (``start_mid_motion``); and, on a raw take,
+trajectory swaps (``swap_fragments``) and cuts inside visible runs
+(``cut_fragments``: a given number; ``cut_runs``: at random with a given mean
+fragment length).
+
 ``make_raw`` gives what an optical system delivers before labeling: each
 frame's points in shuffled slots, each continuous run of a marker a fragment
 with its own id, plus the hidden truth label of every point for scoring.
@@ -198,6 +207,182 @@ def make_ghosts(truth, n_per_frame: float = 3.0, rng=None, near: float = 0.3,
     return ghosts
 
 
+def _lane_runs(frames: int, n_per_frame: float, min_len: int, max_len: int, rng: np.random.Generator):
+    """(lane, first, stop) of the runs of ghosts that keep on average ``n_per_frame`` visible per
+    frame: ceil(2 n) lanes, each alternating a run and a pause of lengths uniform in
+    [min_len, max_len] and kept with the share that gives the average. Each lane starts up to two
+    runs before frame 0, so the first frames are as busy as the rest; runs are clipped to the
+    take, and ``first`` is where the run was meant to start (negative when before frame 0)."""
+    lanes = int(np.ceil(2 * n_per_frame))
+    if lanes == 0:
+        return 0, []
+    duty = n_per_frame / lanes * 2.0
+    out = []
+    for lane in range(lanes):
+        f = -int(rng.integers(0, 2 * max_len + 1))
+        while f < frames:
+            n = int(rng.integers(min_len, max_len + 1))
+            keep = rng.random() < duty
+            if keep and f + n > 0:
+                out.append((lane, f, min(f + n, frames)))
+            f += n + int(rng.integers(min_len, max_len + 1))
+    return lanes, out
+
+
+def _unit(rng: np.random.Generator) -> np.ndarray:
+    v = rng.normal(size=3)
+    return v / np.linalg.norm(v)
+
+
+def drifting_ghosts(truth, n_per_frame: float = 2.5, rng=None, min_dist: float = 0.04, max_dist: float = 0.20,
+                    min_len: int = 3, max_len: int = 30, drift: float = 0.004) -> np.ndarray:
+    """Ghost tracks beside the body that drift: (frames, lanes, 3) float32, NaN where no ghost.
+
+    Each ghost lives min_len..max_len frames. It starts beside a marker seen at its first frame,
+    at a random direction and a distance uniform in [min_dist, max_dist] metres, then follows
+    that marker with an offset that random-walks (``drift`` metres standard deviation per axis
+    and frame), kept between min_dist and max_dist from it: a reflection that slides over the
+    suit, close enough to be taken for the marker. Where its marker is hidden the ghost holds
+    the marker's last seen place (plus its drifting offset). On average about ``n_per_frame``
+    ghosts are visible per frame; a lane holds many ghosts one after the other, and ``make_raw``
+    gives each run its own fragment id.
+    """
+    if n_per_frame < 0 or not 0 < min_dist <= max_dist or drift < 0:
+        raise ValueError("need n_per_frame >= 0, 0 < min_dist <= max_dist and drift >= 0")
+    if not 1 <= min_len <= max_len:
+        raise ValueError("need 1 <= min_len <= max_len")
+    truth = np.asarray(truth, dtype=np.float32)
+    rng = _generator(rng)
+    frames = truth.shape[0]
+    present = _present(truth)
+    lanes, runs = _lane_runs(frames, n_per_frame, min_len, max_len, rng)
+    ghosts = np.full((frames, lanes, 3), np.nan, dtype=np.float32)
+    for lane, first, stop in runs:
+        start = max(first, 0)
+        seen = np.flatnonzero(present[start])
+        if not seen.size:
+            continue
+        m = int(rng.choice(seen))
+        anchor = truth[start:stop, m].astype(np.float64)
+        hidden = ~np.isfinite(anchor).all(axis=1)
+        last = np.maximum.accumulate(np.where(hidden, 0, np.arange(anchor.shape[0])))
+        anchor = anchor[last]                                  # the last seen place where hidden
+        offset = np.empty_like(anchor)
+        offset[0] = _unit(rng) * rng.uniform(min_dist, max_dist)
+        steps = rng.normal(0.0, drift, anchor.shape)
+        for k in range(1, anchor.shape[0]):
+            o = offset[k - 1] + steps[k]
+            offset[k] = o * np.clip(np.linalg.norm(o), min_dist, max_dist) / max(np.linalg.norm(o), 1e-12)
+        ghosts[start:stop, lane] = anchor + offset
+    return ghosts
+
+
+def static_reflections(truth, n_per_frame: float = 0.5, rng=None, min_dist: float = 0.5, max_dist: float = 3.0,
+                       min_len: int = 60, max_len: int = 600, up_axis: str = "Z") -> np.ndarray:
+    """Reflections off the room, far from the body: (frames, lanes, 3) float32, NaN where none.
+
+    Each is a fixed point, seen for a long run of min_len..max_len frames (clipped to the take),
+    placed at a random direction and a distance uniform in [min_dist, max_dist] metres from the
+    body's centre (the mean of the markers seen) at its first frame, never below the floor (the
+    lowest seen sample along ``up_axis``: a direction pointing below it is turned upward). On
+    average about ``n_per_frame`` are visible per frame.
+    """
+    if n_per_frame < 0 or not 0 < min_dist <= max_dist:
+        raise ValueError("need n_per_frame >= 0 and 0 < min_dist <= max_dist")
+    if not 1 <= min_len <= max_len:
+        raise ValueError("need 1 <= min_len <= max_len")
+    if up_axis not in _UP:
+        raise ValueError(f"up_axis must be one of {', '.join(_UP)}")
+    truth = np.asarray(truth, dtype=np.float32)
+    rng = _generator(rng)
+    frames = truth.shape[0]
+    present = _present(truth)
+    lanes, runs = _lane_runs(frames, n_per_frame, min_len, max_len, rng)
+    out = np.full((frames, lanes, 3), np.nan, dtype=np.float32)
+    if not present.any():
+        return out
+    up = _UP[up_axis]
+    floor = float(truth[present][:, up].min())
+    for lane, first, stop in runs:
+        start = max(first, 0)
+        if not present[start].any():
+            continue
+        centre = truth[start][present[start]].astype(np.float64).mean(axis=0)
+        direction = _unit(rng)
+        distance = rng.uniform(min_dist, max_dist)
+        if centre[up] + distance * direction[up] < floor:
+            direction[up] = -direction[up]
+        out[start:stop, lane] = centre + distance * direction
+    return out
+
+
+def occlusions(truth, share: float = 0.03, min_len: int = 10, max_len: int = 60, groups=None,
+               rng=None) -> np.ndarray:
+    """Hides groups of markers together, as a limb or a prop blocks the cameras' view of them,
+    until ``share`` of the seen samples are gone (the last occlusion may pass it by its size).
+
+    Each occlusion lasts uniform min_len..max_len frames, starting at a uniform random frame
+    (ending inside the take) and at a random marker seen there. ``groups``: lists of marker
+    indices (e.g. a segment's markers, ``segment_markers``): the occlusion hides the picked
+    marker's group, or a random part of it of at least two markers (the whole group when it
+    has fewer); None: the picked marker and its 1-4 nearest markers seen in that frame.
+    """
+    if not 0.0 <= share < 1.0:
+        raise ValueError("share must be in [0, 1)")
+    if not 1 <= min_len <= max_len:
+        raise ValueError("need 1 <= min_len <= max_len")
+    out = _truth(truth)
+    rng = _generator(rng)
+    present = _present(out)
+    frames, markers = present.shape
+    group_of = None
+    if groups is not None:
+        group_of = {}
+        for g in groups:
+            g = [int(i) for i in g]
+            if any(not 0 <= i < markers for i in g):
+                raise ValueError(f"marker index out of range for {markers} markers")
+            for i in g:
+                group_of[i] = g
+    target = int(round(share * present.sum()))
+    removed, tries = 0, 0
+    while removed < target and tries < 100 * markers * frames:
+        tries += 1
+        n = min(int(rng.integers(min_len, max_len + 1)), frames)
+        f0 = int(rng.integers(0, frames - n + 1))
+        seen = np.flatnonzero(present[f0])
+        if not seen.size:
+            continue
+        m = int(rng.choice(seen))
+        if group_of is not None:
+            group = np.asarray(group_of.get(m, [m]))
+            k = int(rng.integers(min(2, group.size), group.size + 1))
+            hide = np.union1d([m], rng.choice(group[group != m], k - 1, replace=False)) if k > 1 else np.array([m])
+        else:
+            near = seen[np.argsort(np.linalg.norm(out[f0, seen] - out[f0, m], axis=1), kind="stable")]
+            hide = near[: 1 + int(rng.integers(1, 5))]
+        removed += int(present[f0:f0 + n, hide].sum())
+        present[f0:f0 + n, hide] = False
+    out[~present] = np.nan
+    return out
+
+
+def every_other_frame(truth, start: int = 0) -> np.ndarray:
+    """The take at half its rate: frames start, start + 2, ... (a copy)."""
+    return _truth(truth)[start::2].copy()
+
+
+def start_mid_motion(truth, rng=None, low: float = 0.25, high: float = 0.5) -> np.ndarray:
+    """The take from a random frame between ``low`` and ``high`` of its length on (uniform, a
+    copy): a labeler must then find a body in mid-motion, not in the pose the take starts in."""
+    if not 0.0 <= low <= high < 1.0:
+        raise ValueError("need 0 <= low <= high < 1")
+    out = _truth(truth)
+    frames = out.shape[0]
+    first = int(_generator(rng).integers(int(np.floor(low * frames)), int(np.floor(high * frames)) + 1))
+    return out[first:].copy()
+
+
 @dataclass
 class RawTake:
     """An unlabeled take in the padded form the labelers take.
@@ -362,3 +547,35 @@ def cut_fragments(raw: RawTake, cuts: int = 20, rng=None) -> RawTake:
                 truth.append(truth[old])
                 break
     return RawTake(raw.points, fragments, raw.truth_labels, np.asarray(truth, dtype=np.int32))
+
+
+def cut_runs(raw: RawTake, mean_length: float = 150.0, rng=None) -> RawTake:
+    """The raw take with every marker fragment cut at random inside its visible run, as a raw
+    tracker loses identities: after each frame of a marker's fragment it continues under a new id
+    with probability 1 / ``mean_length``, so pieces have geometric lengths of mean ``mean_length``
+    frames (shorter where the run itself ends first). Ghost fragments stay whole. Every fragment,
+    old and new, is then numbered anew by first frame (ties in random order), as ``make_raw``
+    numbers them; ``points`` and ``truth_labels`` stay as they are.
+    """
+    if not mean_length >= 1.0:
+        raise ValueError("mean_length must be at least 1 frame")
+    rng = _generator(rng)
+    f, s = np.nonzero(raw.fragments >= 0)
+    old = raw.fragments[f, s].astype(np.int64)
+    order = np.lexsort((f, old))                    # each fragment's samples in frame order
+    f, s, old = f[order], s[order], old[order]
+    first = np.ones(f.size, dtype=bool)
+    first[1:] = old[1:] != old[:-1]
+    is_marker = raw.truth_labels[f, s] >= 0
+    cut = ~first & is_marker & (rng.random(f.size) < 1.0 / mean_length)
+    piece = np.cumsum(first | cut) - 1              # piece index of each sample
+    pieces = int(piece[-1]) + 1 if piece.size else 0
+    starts = np.flatnonzero(first | cut)
+    start_frame, piece_truth = f[starts], raw.truth_labels[f[starts], s[starts]]
+    new_id = np.empty(pieces, dtype=np.int32)
+    new_id[np.lexsort((rng.random(pieces), start_frame))] = np.arange(pieces, dtype=np.int32)
+    fragments = np.full_like(raw.fragments, -1)
+    fragments[f, s] = new_id[piece]
+    fragment_truth = np.empty(pieces, dtype=np.int32)
+    fragment_truth[new_id] = piece_truth
+    return RawTake(raw.points, fragments, raw.truth_labels, fragment_truth)
