@@ -1,68 +1,108 @@
-"""Labeling accuracy of every method on the lab-labeled takes, scenario by scenario.
+"""Labeling accuracy of every method on the lab-labeled takes, by scenario family and template.
 
-    .venv/bin/python bench/accuracy.py [--data DIR] [--methods robust,som]
+    .venv/bin/python bench/accuracy.py [--data DIR] [--methods robust,som,som*] [--seeds 10] [--jobs N]
 
 For each labeled motion take in DIR (default ../shared/data beside the project) it strips the
 labels, shuffles each frame's points and cuts trajectories into fragments at every gap
-(scenarios.make_raw), after one of these changes:
+(scenarios.make_raw), after one of these changes (mocaplabel.scenarios):
 
-    clean     the take as recorded
-    gaps      5% of the samples missing, in gaps of 1-10 frames
-    arm       the left arm (humerus_l, radius_l) gone for 2 s, then back
-    ghosts    3 ghost points per frame near the body (short stray fragments)
-    noise     2 mm of Gaussian noise on every coordinate
-    rot90/180/270  the whole take turned about the up axis
-    other     the template is the *other* subject's static trial
-    lost      every marker gone for 0.5 s (the subject out of the volume, the cameras blocked), then
-              back: the labeler must find the body again by itself
-    swaps     trajectory swaps, as raw trackers make them where two markers pass close: one a second
-              (at least 3), each fragment then carries one marker and then the other
+    clean      the take as recorded
+    gaps1 .. gaps20   1, 2, 5, 10 or 20 % of the samples missing, in gaps of 1-10 frames
+    cuts150, cuts20   every marker's fragment cut at random inside its visible runs, into pieces
+               of geometric length with a mean of 150 (20) frames (cut_runs)
+    occlusion  3 % of the samples hidden by occlusions of 10-60 frames at random times, each
+               hiding markers together: half of them two or more of one segment's markers, half
+               a marker and its 1-4 nearest (occlusions)
+    ghosts     3 ghosts per frame on average: 2.5 drifting tracks of 3-30 frames that start
+               4-20 cm beside a seen marker and follow it with a random-walking offset
+               (drifting_ghosts), 0.5 fixed reflections 0.5-3 m from the body's centre, each
+               seen for 60-600 frames (static_reflections)
+    noise      2 mm of Gaussian noise on every coordinate
+    rot        the whole take turned about the up axis, by an angle uniform in [0, 360) degrees
+    halfrate   every other frame (the take at half its rate; the labelers take no rate)
+    midstart   the take from a random frame between 1/4 and 1/2 of its length on: the labeler
+               starts in mid-motion
+    arm        the left arm (humerus_l, radius_l) gone for 2 s, then back; for the lower-body
+               sets the left shank and foot (tibia_l, foot_l)
+    lost       every marker gone for 0.5 s (the subject out of the volume), then back
+    swaps      trajectory swaps, as raw trackers make them where two markers pass close: one a
+               second (at least 3), each fragment then carries one marker and then the other
+    all        5 % gaps, 2 mm noise, a random turn, the ghosts of "ghosts" and cuts of mean 150
+               frames together
 
-Each scenario runs with two templates (column "template"):
+Every scenario runs with every template the take has (column "template"):
 
-    static    the same subject's static trial (in scenario "other": the other subject's)
-    own       the take's own labels: one labeled frame of the take itself (the fullest, as a lab
-              labeling one frame or a previous labeled trial of the same session would give);
-              markers that frame lacks are placed from the static trial, fitted rigidly onto it
+    own           the take's own labels: its fullest labeled frame (as a lab labeling one frame or
+                  a previous labeled trial of the same session would give); markers that frame
+                  lacks are placed from the static trial, fitted rigidly onto it
+    static        the same subject's static trial (the OpenSim takes; the IST gait's static pose)
+    other static  another subject's static trial (subject01_walk1 from subject02_static.trc,
+                  subject02_running from subject01_static.trc)
+    other take    another subject's motion take: the other OpenSim take's "own" template (its
+                  fullest labeled frame); MAC Walk1 from Jump2's and the other way round (row
+                  "mac_jump2 (25)": the jump in the walk's 25 markers)
 
-so the table tells what the labeling convention costs from what the labeler costs. A take whose
-lab labels name a pair of one segment the other way round from the same subject's static trial
-(label_convention: by the distances to markers that stay at a fixed distance over the take, e.g.
-the elbow for a wrist pair) is said so, with the distances, and scored in the static trial's
-naming; its static-template rows also print the score against the labels as recorded. "som*" is the SOM given a
-perfect start: its model is the take's own first frame (the true positions), which the paper's
-method needs and the static trials cannot give (it starts in the model's pose). Every scenario runs --seeds draws
-(default
-5: gaps, ghosts, noise and the shuffle drawn anew each time; draw 0 is the bench's historical one)
-and each row prints the worst draw, since one lucky draw says little. Printed per take, scenario
-and method: the share of visible marker samples labeled right, the share of frames with every
-label right, the share of marker samples labeled with a marker of the right segment ("segment
-right": tells exchanges inside a segment from worse errors), the share of ghost points that took a
-label, for "arm" ("lost") the share of the arm's (all) samples right from the 5th frame back on, and the seconds.
-The most frequent confusions
-of each robust run follow (they show what is left, e.g. a pair labeled the other way round).
-Then the labeled C3D samples in DIR/c3d_samples (--sets c3d), with the marker sets written by hand
-from their labels in bench/markersets (physical markers only: no virtual points or model outputs):
-the Motion Analysis full-body walk and jump, the Innovative Sports Training lower-body gait (its
-static pose is the "static" template), the Vicon CGM2.4 lower-limb walk and the Eb015 cluster
-gait. They run the same scenarios; "other" only for the MAC walk, whose template is then the other
-subject's jump (its fullest labeled frame; template column "take"), and the other way round (row
-"mac_jump2 (25)": the jump in the walk's 25 markers from the walker's frame); for the lower-body sets "arm" is
-the left shank and foot (tibia_l, foot_l) gone for 2 s. Without a static trial only "own" runs.
-Leading and trailing frames seeing none of a set's markers are trimmed (the SOM cannot start on an
-empty frame). The takes are short (134-493 frames): none is subsampled.
-Last, unless --no-synthetic: the synthetic figure "everything at once" (a 5-minute 120 Hz walk
-with waving arms, 5 % gaps, 2 mm noise and 3 ghosts per frame, its own T-pose as the template),
-robust only: it needs no data folder. Exits 0 and says so when the data folder is absent.
+so the table tells what the labeling convention and the subject's build cost from what the
+labeler costs. A take whose lab labels name a pair of one segment the other way round from the
+same subject's static trial (label_convention: by the distances to markers that stay at a fixed
+distance over the take, e.g. the elbow for a wrist pair) is said so, with the distances, and
+scored in the static trial's naming, which every template then shares (the other take's "own"
+template is made from its renamed labels); its rows other than "own" also print the score against
+the labels as recorded.
+
+Every cell (take, scenario, template, method) runs --seeds draws (default 10: gaps, ghosts, noise,
+angles, cuts and the shuffle drawn anew each time, the same draws for every template and method),
+and each row prints the worst draw, since one lucky draw says little. A draw's seed comes from
+the scenario's name and the draw's number, so it does not depend on which other scenarios or
+takes run. The draws run in --jobs processes (default: one per core). Printed per take, scenario,
+template and method: the share of visible marker samples labeled right (worst draw and mean), the
+share of frames with every label right, the share of marker samples labeled with a marker of the
+right segment ("segment right": tells exchanges inside a segment from worse errors), the share of
+ghost points that took a label, for "arm" ("lost") the share of the arm's (all) samples right from
+the 5th frame back on, and the seconds of labeling per draw. The most frequent confusions of each
+robust row follow (they show what is left, e.g. a pair labeled the other way round).
+
+Methods: "robust" runs every scenario with every template. The SOM rows are limited to keep the
+time reasonable: "som" runs the scenarios of SOM_SCENARIOS with the own and static templates only;
+"som*" is the SOM given a perfect start (its model is the draw's own first frame, the true
+positions, which the paper's method needs and the static trials cannot give; hidden markers come
+from the template), run once per scenario of SOM_SCENARIOS and reported under the static template
+where there is one, else the own.
+
+The takes: the OpenSim walk and run (opensim/, 41 markers), then the labeled C3D samples in
+DIR/c3d_samples (--sets c3d) with the marker sets written by hand from their labels in
+bench/markersets (physical markers only: no virtual points or model outputs): the Motion Analysis
+full-body walk and jump, the Innovative Sports Training lower-body gait (its static pose is the
+"static" template), the Vicon CGM2.4 lower-limb walk and the Eb015 cluster gait; only the MAC walk
+and jump have another subject's take and only the IST gait a static trial. Leading and trailing
+frames seeing none of a set's markers are trimmed (the SOM cannot start on an empty frame). The
+takes are short (134-600 frames): none is subsampled but by "halfrate".
+Last, unless --no-synthetic: the synthetic figure (a 5-minute 120 Hz walk with waving arms) in
+scenario "all", its own T-pose as the template, robust only: it needs no data folder.
+
+--matrix prints, per method, a take x scenario matrix of the worst draws (markdown) and marks with
+x each robust cell that misses its target (TARGETS): with the own template at least 99.9 % of the
+marker samples right in every scenario up to 10 % gaps and 99.5 % at 20 % gaps; with another
+template (static, other static, other take; the synthetic T-pose) at least 99.5 % in every
+scenario, the 10 % and 20 % gap cells reported but not judged; with every template at most 0.5 %
+of the ghosts labeled and at least 99 % right from the 5th frame back ("arm", "lost"). The last
+lines say how many robust cells meet their target, the worst cell per template kind and the wall
+time. --write-results also writes the tables into bench/RESULTS.md. Exits 0 and says so when the
+data folder is absent.
 """
 
 from __future__ import annotations
 
 import argparse
 import collections
+import concurrent.futures
+import dataclasses
+import multiprocessing
+import os
 import pathlib
 import sys
 import time
+import zlib
 
 import numpy as np
 
@@ -76,46 +116,101 @@ import results_file
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 DEFAULT_DATA = ROOT.parent / "shared" / "data"
 
-# (motion take, same subject's static trial, other subject's static trial), in opensim/.
+# (motion take, same subject's static trial, other subject's static trial, other subject's take), in opensim/.
 TAKES = [
-    ("subject01_walk1.trc", "subject01_static.trc", "subject02_static.trc"),
-    ("subject02_running.trc", "subject02_static.trc", "subject01_static.trc"),
+    ("subject01_walk1.trc", "subject01_static.trc", "subject02_static.trc", "subject02_running.trc"),
+    ("subject02_running.trc", "subject02_static.trc", "subject01_static.trc", "subject01_walk1.trc"),
 ]
 MARKERSET = "full_body_41.markerset.json"
 ARM_SEGMENTS = ["humerus_l", "radius_l"]
-# "swaps", "lost" last: a new scenario must not change the draws of the others (their seeds follow the order)
-SCENARIOS = ["clean", "gaps", "arm", "ghosts", "noise", "rot90", "rot180", "rot270", "other", "swaps", "lost"]
+LOWER_LIMB = ["tibia_l", "foot_l"]  # "arm" for the lower-body sets: the left shank and foot
+SCENARIOS = ["clean", "gaps1", "gaps2", "gaps5", "gaps10", "gaps20", "cuts150", "cuts20", "occlusion", "ghosts",
+             "noise", "rot", "halfrate", "midstart", "arm", "lost", "swaps", "all"]
+SOM_SCENARIOS = ["clean", "gaps5", "cuts150", "ghosts", "noise", "midstart", "arm", "all"]
+TEMPLATES = ["own", "static", "other static", "other take"]
+SOM_TEMPLATES = ["own", "static"]
 MARKERSETS = ROOT / "bench" / "markersets"  # hand-written from the C3D files' labels
 
-# The labeled C3D samples in c3d_samples/: (row name, motion take, marker set in bench/markersets,
-# same subject's static trial or None, segments gone 2 s in scenario "arm", names the marker set
-# uses: "labels" or "descriptions" (the Motion Analysis files label the medial knee and ankle like
-# the lateral ones, RKNE twice; their point descriptions tell them apart), another subject's take
-# or None: its fullest labeled frame is the template of scenario "other" (template column "take"),
-# the scenarios to run or None for all).
-LOWER_LIMB = ["tibia_l", "foot_l"]  # "arm" for the lower-body sets: the left shank and foot
+
+@dataclasses.dataclass(frozen=True)
+class C3dTake:
+    """A labeled C3D sample: its row name, motion take, marker set in bench/markersets, the same
+    subject's static trial (or None), the segments gone 2 s in "arm", the names the marker set uses
+    ("labels" or "descriptions": the Motion Analysis files label the medial knee and ankle like the
+    lateral ones, RKNE twice; their point descriptions tell them apart), another subject's take (or
+    None: its fullest labeled frame is the "other take" template) and whether the row runs the
+    take's own template."""
+
+    row: str
+    motion: str
+    markerset: str
+    static: str | None
+    arm: list
+    names: str
+    other: str | None
+    own: bool = True
+
+
+MAC_WALK = "sample00_Motion_Analysis_Corporation_Walk1.c3d"
+MAC_JUMP = "sample00_Motion_Analysis_Corporation_Sample_Jump2.c3d"
 C3D_TAKES = [
-    # Walk1 and Jump2 are two subjects (shank 44 vs 38.5 cm): the jump's first frame labels the walk
-    ("mac_walk1", "sample00_Motion_Analysis_Corporation_Walk1.c3d", "mac_full_body_25.markerset.json",
-     None, ARM_SEGMENTS, "descriptions", "sample00_Motion_Analysis_Corporation_Sample_Jump2.c3d", None),
-    ("mac_jump2", "sample00_Motion_Analysis_Corporation_Sample_Jump2.c3d", "mac_full_body_29.markerset.json",
-     None, ARM_SEGMENTS, "descriptions", None, None),
+    # Walk1 and Jump2 are two subjects (shank 44 vs 38.5 cm): the jump's fullest frame labels the walk
+    C3dTake("mac_walk1", MAC_WALK, "mac_full_body_25.markerset.json", None, ARM_SEGMENTS, "descriptions", MAC_JUMP),
+    C3dTake("mac_jump2", MAC_JUMP, "mac_full_body_29.markerset.json", None, ARM_SEGMENTS, "descriptions", None),
     # the other way round: the jump in the walk's 25 markers, labeled from the walker's frame
-    ("mac_jump2 (25)", "sample00_Motion_Analysis_Corporation_Sample_Jump2.c3d", "mac_full_body_25.markerset.json",
-     None, ARM_SEGMENTS, "descriptions", "sample00_Motion_Analysis_Corporation_Walk1.c3d", ["other"]),
-    ("ist_gait", "sample00_Innovative_Sports_Training_Gait_with_EMG.c3d", "ist_lower_body_24.markerset.json",
-     "sample00_Innovative_Sports_Training_Static_Pose.c3d", LOWER_LIMB, "labels", None, None),
-    ("cgm24_walk", "sample00_Vicon_Motion_Systems_pyCGM2_lower_limb_CGM24_Walking01.c3d",
-     "cgm24_lower_limb_28.markerset.json", None, LOWER_LIMB, "labels", None, None),
-    ("eb015_gait", "sample01_Eb015pr.c3d", "eb015_clusters_26.markerset.json", None, LOWER_LIMB, "labels", None, None),
+    C3dTake("mac_jump2 (25)", MAC_JUMP, "mac_full_body_25.markerset.json", None, ARM_SEGMENTS, "descriptions",
+            MAC_WALK, own=False),
+    C3dTake("ist_gait", "sample00_Innovative_Sports_Training_Gait_with_EMG.c3d", "ist_lower_body_24.markerset.json",
+            "sample00_Innovative_Sports_Training_Static_Pose.c3d", LOWER_LIMB, "labels", None),
+    C3dTake("cgm24_walk", "sample00_Vicon_Motion_Systems_pyCGM2_lower_limb_CGM24_Walking01.c3d",
+            "cgm24_lower_limb_28.markerset.json", None, LOWER_LIMB, "labels", None),
+    C3dTake("eb015_gait", "sample01_Eb015pr.c3d", "eb015_clusters_26.markerset.json", None, LOWER_LIMB, "labels",
+            None),
 ]
 ARM_SECONDS = 2.0
+LOST_SECONDS = 0.5
+GAP_SHARES = {"gaps1": 0.01, "gaps2": 0.02, "gaps5": 0.05, "gaps10": 0.10, "gaps20": 0.20}
+CUT_MEANS = {"cuts150": 150.0, "cuts20": 20.0}
+OCCLUDED_SHARE = 0.03  # half by segment groups, half by nearest-marker groups
+NEAR_GHOSTS, FAR_GHOSTS = 2.5, 0.5  # per frame: drifting tracks beside the body, fixed reflections far off
+SEED = 2026
+SYNTHETIC = "synthetic 5 min 120Hz"
 MARKDOWN = False  # --markdown: rows as a markdown table, notes after it
 NOTES: list[str] = []
-RESULTS: list[dict] = []  # every printed row, for --matrix
-TARGET_MARKERS, TARGET_GHOSTS, TARGET_BACK = 0.995, 0.01, 0.99  # the issue's targets for the robust method
-LOST_SECONDS = 0.5
-SEED = 2026
+RESULTS: list[dict] = []  # every printed row, for --matrix and the summary
+
+# Targets of the robust method, worst draw: markers right by template kind and scenario (None: not
+# judged), ghosts labeled at most, share right from the 5th frame back at least.
+TARGET_OWN, TARGET_OWN_GAPS20, TARGET_OTHER = 0.999, 0.995, 0.995
+TARGET_GHOSTS, TARGET_BACK = 0.005, 0.99
+NOT_JUDGED_OTHER = ("gaps10", "gaps20")  # another template: judged up to 5 % gaps
+
+
+def target_markers(kind, scenario):
+    """The least share of marker samples right a robust cell must reach, None if not judged."""
+    if kind == "own":
+        return TARGET_OWN_GAPS20 if scenario == "gaps20" else TARGET_OWN
+    return None if scenario in NOT_JUDGED_OTHER else TARGET_OTHER
+
+
+@dataclasses.dataclass
+class Take:
+    """One row's take: ``truth`` in marker-set order (in the static trial's naming where the take
+    was renamed), its rate and up axis, the template of each kind, the segments of "arm", the
+    scenarios it runs and ``renamed`` (the marker index map applied, or None)."""
+
+    row: str
+    truth: np.ndarray
+    rate: float
+    up_axis: str
+    markerset: object
+    templates: dict
+    arm_segments: list
+    scenarios: list
+    renamed: np.ndarray | None = None
+
+
+LOADED: list[Take] = []  # the takes, set before the worker processes start (they inherit it)
 
 
 def read(path, names="labels"):
@@ -129,36 +224,73 @@ def read(path, names="labels"):
     return capture
 
 
-def make_scenario(name, truth, capture, markerset, rng, arm_segments=ARM_SEGMENTS):
-    """(perturbed truth, ghosts, arm window or None) for one scenario."""
-    up = capture.up_axis
-    if name == "gaps":
-        return scenarios.random_gaps(truth, 0.05, 1, 10, rng=rng), None, None
-    if name == "arm":
-        n = int(round(ARM_SECONDS * capture.rate))
-        start = max(0, (truth.shape[0] - n) // 3)
-        arm = scenarios.segment_markers(markerset, arm_segments)
-        return scenarios.remove_markers(truth, arm, start, n), None, (arm, start + n)
-    if name == "lost":
-        n = int(round(LOST_SECONDS * capture.rate))
-        start = max(0, (truth.shape[0] - n) // 3)
-        every = list(range(truth.shape[1]))
-        return scenarios.remove_markers(truth, every, start, n), None, (every, start + n)
-    if name == "ghosts":
-        return truth, scenarios.make_ghosts(truth, 3.0, rng), None
-    if name == "noise":
-        return scenarios.add_noise(truth, 0.002, rng), None, None
-    if name.startswith("rot"):
-        return scenarios.rotate_about_up(truth, float(name[3:]), up), None, None
-    return truth, None, None
+def seed_of(scenario, draw):
+    """A draw's seed: from the scenario's name and the draw's number only."""
+    return np.random.default_rng([SEED, zlib.crc32(scenario.encode()), draw])
 
 
-def first_frame_model(markerset, perturbed, truth, template):
-    """The take's own first frame as the model (a perfect start for the SOM); markers hidden in
+def ghosts_of(truth, up_axis, rng):
+    """The ghosts of scenario "ghosts": drifting tracks beside the body and fixed reflections far off."""
+    near = scenarios.drifting_ghosts(truth, NEAR_GHOSTS, rng)
+    far = scenarios.static_reflections(truth, FAR_GHOSTS, rng, up_axis=up_axis)
+    return np.concatenate([near, far], axis=1)
+
+
+@dataclasses.dataclass
+class Draw:
+    """One draw of a scenario: ``whole`` the truth after the scenario's changes of frames and
+    pose (half rate, start, turn) but before anything is hidden or moved (som*'s start), the raw
+    take, ``present`` its occupied slots and ``window`` (markers, first frame back) of "arm"/"lost"."""
+
+    whole: np.ndarray
+    perturbed: np.ndarray
+    raw: scenarios.RawTake
+    present: np.ndarray
+    window: tuple | None
+
+
+def make_draw(name, take, rng):
+    """The raw take of one draw of scenario ``name``."""
+    truth, rate, up = take.truth, take.rate, take.up_axis
+    if name == "halfrate":
+        truth, rate = scenarios.every_other_frame(truth), rate / 2.0
+    elif name == "midstart":
+        truth = scenarios.start_mid_motion(truth, rng)
+    elif name in ("rot", "all"):
+        truth = scenarios.rotate_about_up(truth, float(rng.uniform(0.0, 360.0)), up)
+    whole, perturbed, ghosts, window = truth, truth, None, None
+    if name in GAP_SHARES or name == "all":
+        perturbed = scenarios.random_gaps(perturbed, GAP_SHARES.get(name, 0.05), 1, 10, rng=rng)
+    if name == "occlusion":
+        groups = [scenarios.segment_markers(take.markerset, [s]) for s in take.markerset.segment_names]
+        perturbed = scenarios.occlusions(perturbed, OCCLUDED_SHARE / 2, 10, 60, groups=[g for g in groups if g],
+                                         rng=rng)
+        perturbed = scenarios.occlusions(perturbed, OCCLUDED_SHARE / 2, 10, 60, rng=rng)
+    if name in ("noise", "all"):
+        perturbed = scenarios.add_noise(perturbed, 0.002, rng)
+    if name in ("ghosts", "all"):
+        ghosts = ghosts_of(perturbed, up, rng)
+    if name in ("arm", "lost"):
+        n = int(round((ARM_SECONDS if name == "arm" else LOST_SECONDS) * rate))
+        start = max(0, (truth.shape[0] - n) // 3)
+        gone = (scenarios.segment_markers(take.markerset, take.arm_segments) if name == "arm"
+                else list(range(truth.shape[1])))
+        perturbed = scenarios.remove_markers(perturbed, gone, start, n)
+        window = (gone, start + n)
+    raw = scenarios.make_raw(perturbed, rng, ghosts=ghosts)
+    if name in CUT_MEANS or name == "all":
+        raw = scenarios.cut_runs(raw, CUT_MEANS.get(name, 150.0), rng)
+    if name == "swaps":
+        raw = scenarios.swap_fragments(raw, max(3, round(truth.shape[0] / rate)), rng)
+    return Draw(whole, perturbed, raw, np.isfinite(raw.points).all(axis=2), window)
+
+
+def first_frame_model(markerset, draw, template):
+    """The draw's own first frame as the model (a perfect start for the SOM); markers hidden in
     it are taken from the unperturbed truth, then from the template."""
     from mocaplabel import _core
 
-    rest = np.where(np.isfinite(perturbed[0]), perturbed[0], truth[0]).astype(np.float64)
+    rest = np.where(np.isfinite(draw.perturbed[0]), draw.perturbed[0], draw.whole[0]).astype(np.float64)
     rest = np.where(np.isfinite(rest), rest, template.rest)
     return _core.SkeletonModel(markerset, rest)
 
@@ -216,33 +348,25 @@ def segment_right(labels, raw, markerset):
     return float(ok.mean()) if mine.any() else float("nan")
 
 
-def confusions(labels, raw, names, top=4):
-    present = np.isfinite(raw.points).all(axis=2)
-    wrong = present & (labels != raw.truth_labels)
-    pairs = collections.Counter(zip(raw.truth_labels[wrong].tolist(), labels[wrong].tolist()))
-    name = lambda i: names[i] if i >= 0 else "-"
-    return ", ".join(f"{name(t)}->{name(got)} {n}" for (t, got), n in pairs.most_common(top))
-
-
-def label_and_score(kind, method, model, markerset, perturbed, truth, raw, present, arm, capture, names,
-                    recorded=None):
-    """Labels one scenario's raw take with one method and template; its scores as a dict (None for a
+def label_and_score(method, model, take, draw, recorded=None):
+    """Labels one draw's raw take with one method and template; its scores as a dict (None for a
     method not built into this module). ``recorded`` (marker index map, or None) turns the
     reference back into the take's labels as recorded, for the score against those."""
+    raw, present, names = draw.raw, draw.present, take.markerset.marker_names
     start = time.perf_counter()
     try:
-        use = first_frame_model(markerset, perturbed, truth, model) if method == "som*" else model
+        use = first_frame_model(take.markerset, draw, model) if method == "som*" else model
         lab = labeling.label_points(use, raw.points, method=method.rstrip("*"), fragments=raw.fragments,
-                                    up_axis=capture.up_axis)
+                                    up_axis=take.up_axis)
     except (AttributeError, NotImplementedError):  # a method not built into this module
         return None
     seconds = time.perf_counter() - start
     s = scoring.score(lab.labels, raw.truth_labels, present, len(names))
     present_wrong = present & (lab.labels != raw.truth_labels)
     result = {"markers": s.marker_accuracy, "frames": s.frame_accuracy,
-              "segment": segment_right(lab.labels, raw, markerset),
+              "segment": segment_right(lab.labels, raw, take.markerset),
               "ghosts": s.ghost_labeled_share if s.ghost_points else None,
-              "arm": arm_after(lab.labels, raw, *arm) if arm else None, "seconds": seconds,
+              "arm": arm_after(lab.labels, raw, *draw.window) if draw.window else None, "seconds": seconds,
               "confused": collections.Counter(zip(raw.truth_labels[present_wrong].tolist(),
                                                   lab.labels[present_wrong].tolist()))}
     if recorded is not None:
@@ -252,12 +376,39 @@ def label_and_score(kind, method, model, markerset, perturbed, truth, raw, prese
     return result
 
 
-def print_row(row, name, kind, method, results, names):
-    """One table row over the seeds: the worst seed's shares (lowest right, highest ghosts
+def runs_of(take, scenario, kinds, methods):
+    """The (template kind, method) pairs one scenario of a take runs, in print order."""
+    have = [k for k in kinds if k in take.templates]
+    pairs = [(k, "robust") for k in have if "robust" in methods]
+    if scenario in SOM_SCENARIOS:
+        som_kinds = [k for k in have if k in SOM_TEMPLATES]
+        pairs += [(k, "som") for k in som_kinds if "som" in methods]
+        if som_kinds and "som*" in methods:  # it starts from the draw's frame: once per scenario
+            pairs.append(("static" if "static" in som_kinds else som_kinds[0], "som*"))
+    order = {k: i for i, k in enumerate(list(TEMPLATES) + [k for k in take.templates if k not in TEMPLATES])}
+    return sorted(pairs, key=lambda p: order[p[0]])
+
+
+def run_draw(index, scenario, draw_number, kinds, methods):
+    """One draw of one scenario of take LOADED[index], labeled with every template and method
+    asked for: a list of (kind, method, scores). Runs in a worker process."""
+    take = LOADED[index]
+    draw = make_draw(scenario, take, seed_of(scenario, draw_number))
+    out = []
+    for kind, method in runs_of(take, scenario, kinds, methods):
+        # the own template carries the renamed labels: its runs say nothing of the recorded ones
+        recorded = take.renamed if kind != "own" else None
+        out.append((kind, method, label_and_score(method, take.templates[kind], take, draw, recorded)))
+    return out
+
+
+def print_row(take, name, kind, method, results):
+    """One table row over the draws: the worst draw's shares (lowest right, highest ghosts
     labeled), the mean share of markers right and the mean seconds; then the confusions summed
-    over the seeds and, for a renamed take, the worst score against the labels as recorded."""
+    over the draws and, for a renamed take, the worst score against the labels as recorded."""
+    row, names = take.row, list(take.markerset.marker_names)
     if not results or results[0] is None:
-        print(f"{row:<22}{name:<9}{kind:<9}{method:<8}  n/a (not built into this module)")
+        print(f"{row:<22}{name:<10}{kind:<13}{method:<8}  n/a (not built into this module)")
         return
     worst = lambda key: min(r[key] for r in results)
     ghosts = [r["ghosts"] for r in results if r["ghosts"] is not None]
@@ -276,73 +427,15 @@ def print_row(row, name, kind, method, results, names):
               f"| {pct(worst('segment'))} | {pct(max(ghosts)) if ghosts else '-'} | {pct(min(arms)) if arms else '-'} "
               f"| {as_recorded} |")
         return
-    print(f"{row:<22}{name:<9}{kind:<9}{method:<8}{worst('markers'):>14.4f}{mean:>9.4f}{worst('frames'):>13.4f}"
+    print(f"{row:<22}{name:<10}{kind:<13}{method:<8}{worst('markers'):>14.4f}{mean:>9.4f}{worst('frames'):>13.4f}"
           f"{worst('segment'):>14.4f}{ghost:>15}{after:>14}{seconds:>9.2f}")
     confused = sum((r["confused"] for r in results), collections.Counter())
     if method == "robust" and confused:
         name_of = lambda i: names[i] if i >= 0 else "-"
         top = ", ".join(f"{name_of(t)}->{name_of(got)} {n}" for (t, got), n in confused.most_common(4))
-        print(f"{'':<48}most confused: {top}")
+        print(f"{'':<53}most confused: {top}")
     if recorded:
-        print(f"{'':<48}against the labels as recorded: {recorded[0]:.4f} markers, {recorded[1]:.4f} frames")
-
-
-def synthetic_everything(seeds):
-    """The robust labeler on the synthetic figure with every perturbation at once (at most three
-    draws: each is a 5-minute take with thousands of gaps and ghosts)."""
-    from mocaplabel import synthetic
-
-    take = synthetic.make_take("full", frames=36000, rate=120.0, seed=4)
-    names = list(take.markerset.marker_names)
-    results = []
-    for seed in range(min(seeds, 3)):
-        rng = np.random.default_rng(SEED if seed == 0 else (SEED, seed))
-        truth = scenarios.random_gaps(scenarios.add_noise(take.truth, 0.002, rng), 0.05, 1, 10, rng=rng)
-        raw = scenarios.make_raw(truth, rng, ghosts=scenarios.make_ghosts(truth, 3.0, rng))
-        present = np.isfinite(raw.points).all(axis=2)
-        results.append(label_and_score("T-pose", "robust", take.model, take.markerset, truth, truth, raw, present,
-                                       None, _Z_UP, names))
-    print_row("synthetic 5 min 120Hz", "all", "T-pose", "robust", results, names)
-
-
-class _Z_UP:  # stands in for a capture where only the up axis is read
-    up_axis = "Z"
-
-
-def run_take(row, capture, truth, markerset, templates, scenario_names, kinds, methods, seeds,
-             arm_segments=ARM_SEGMENTS, renamed=None):
-    """Every scenario of one take with the templates asked for (templates: "same", "other", "own";
-    "other" only where the take has another subject's static trial); ``renamed``: the marker index
-    map that puts the take's labels into its static trial's naming (see reference_naming), already
-    applied to ``truth`` (the take in marker-set order); kept to score against the labels as recorded."""
-    names = list(markerset.marker_names)
-    for name in scenario_names:
-        k = SCENARIOS.index(name)  # a scenario's draws do not depend on which others run
-        static = templates.get("other" if name == "other" else "same")
-        kind = templates.get("other_kind", "static") if name == "other" else "static"
-        runs = [(kind, static)] if "static" in kinds and static is not None else []
-        if "own" in kinds and name != "other":  # "other" is about the static trials only
-            runs.append(("own", templates["own"]))
-        results = collections.defaultdict(list)
-        for seed in range(seeds):
-            # seed 0 is the bench's historical draw; the others vary gaps, ghosts, noise and shuffle
-            rng = np.random.default_rng(SEED + k if seed == 0 else (SEED + k, seed))
-            perturbed, ghosts, arm = make_scenario(name, truth, capture, markerset, rng, arm_segments)
-            raw = scenarios.make_raw(perturbed, rng, ghosts=ghosts)
-            if name == "swaps":
-                raw = scenarios.swap_fragments(raw, max(3, round(truth.shape[0] / capture.rate)), rng)
-            present = np.isfinite(raw.points).all(axis=2)
-            for kind, model in runs:
-                for method in methods:
-                    if kind == "own" and method == "som*" and runs[0][0] == "static":
-                        continue  # som* starts from the take's frame anyway: once per scenario
-                    # the own template carries the renamed labels: its runs say nothing of the recorded ones
-                    results[kind, method].append(
-                        label_and_score(kind, method, model, markerset, perturbed, truth, raw, present, arm,
-                                        capture, names, renamed if kind != "own" else None))
-        for (kind, method), rows in results.items():
-            print_row(row, name, kind, method, rows, names)
-        sys.stdout.flush()
+        print(f"{'':<53}against the labels as recorded: {recorded[0]:.4f} markers, {recorded[1]:.4f} frames")
 
 
 def reference_naming(row, truth, static, static_name, markerset):
@@ -363,20 +456,28 @@ def reference_naming(row, truth, static, static_name, markerset):
     return label_convention.renaming(pairs, len(names))
 
 
-def opensim_takes(folder, scenario_names, kinds, methods, seeds):
-    """The OpenSim TRC takes: each with its subject's static trial and the other subject's."""
+def opensim_takes(folder, scenario_names):
+    """The OpenSim TRC takes, each in its static trial's naming, with its subject's static trial,
+    the other subject's and the other subject's take (its "own" template)."""
     markerset = load_markerset(str(folder / MARKERSET))
-    for motion, same, other in TAKES:
+    loaded = {}
+    for motion, same, _other_static, _other_take in TAKES:
         capture = read(folder / motion)
         truth = scenarios.truth_from_capture(capture, markerset)
-        templates = {"same": model_from_capture(markerset, read(folder / same)),
-                     "other": model_from_capture(markerset, read(folder / other))}
-        renamed = reference_naming(motion[:-4], truth, templates["same"], same, markerset)
+        static = model_from_capture(markerset, read(folder / same))
+        renamed = reference_naming(motion[:-4], truth, static, same, markerset)
         if renamed is not None:
             truth = truth[:, renamed]
-        templates["own"] = own_labels_model(markerset, truth, templates["same"])
-        run_take(motion[:-4], capture, truth, markerset, templates, scenario_names, kinds, methods, seeds,
-                 renamed=renamed)
+        loaded[motion] = (capture, truth, static, renamed, own_labels_model(markerset, truth, static))
+    takes = []
+    for motion, _same, other_static, other_take in TAKES:
+        capture, truth, static, renamed, own = loaded[motion]
+        templates = {"own": own, "static": static,
+                     "other static": model_from_capture(markerset, read(folder / other_static)),
+                     "other take": loaded[other_take][4]}
+        takes.append(Take(motion[:-4], truth, capture.rate, capture.up_axis, markerset, templates, ARM_SEGMENTS,
+                          scenario_names, renamed))
+    return takes
 
 
 def trimmed(capture, markerset):
@@ -390,47 +491,78 @@ def trimmed(capture, markerset):
     return capture
 
 
-def c3d_takes(folder, scenario_names, kinds, methods, seeds):
-    """The labeled C3D samples with the hand-written marker sets of bench/markersets: the static
-    trial where the subject has one, else only the take's own labels as the template."""
-    for row, motion, set_file, static, arm_segments, names, other, only in C3D_TAKES:
-        if not (folder / motion).is_file():
-            print(f"{row:<22}missing {motion}: skipped")
+def c3d_takes(folder, scenario_names):
+    """The labeled C3D samples with the hand-written marker sets of bench/markersets: the take's
+    own labels, the static trial where the subject has one, the other subject's take where there
+    is one."""
+    takes = []
+    for c in C3D_TAKES:
+        if not (folder / c.motion).is_file():
+            print(f"{c.row:<22}missing {c.motion}: skipped")
             continue
-        markerset = load_markerset(str(MARKERSETS / set_file))
-        capture = trimmed(read(folder / motion, names), markerset)
+        markerset = load_markerset(str(MARKERSETS / c.markerset))
+        capture = trimmed(read(folder / c.motion, c.names), markerset)
         truth = scenarios.truth_from_capture(capture, markerset)
-        templates, renamed = {}, None
-        if static is not None:
-            templates["same"] = model_from_capture(markerset, read(folder / static, names))
-            renamed = reference_naming(row, truth, templates["same"], static, markerset)
+        templates, renamed, static = {}, None, None
+        if c.static is not None:
+            static = model_from_capture(markerset, read(folder / c.static, c.names))
+            renamed = reference_naming(c.row, truth, static, c.static, markerset)
             if renamed is not None:
                 truth = truth[:, renamed]
-        templates["own"] = own_labels_model(markerset, truth, templates.get("same"))
-        if other is not None:
-            other_truth = scenarios.truth_from_capture(trimmed(read(folder / other, names), markerset), markerset)
-            templates["other"] = own_labels_model(markerset, other_truth, None)
-            templates["other_kind"] = "take"
-        wanted = [s for s in scenario_names if (s != "other" or other) and (only is None or s in only)]
-        run_take(row, capture, truth, markerset, templates, wanted, kinds, methods, seeds, arm_segments, renamed)
+        if c.own:
+            templates["own"] = own_labels_model(markerset, truth, static)
+        if static is not None:
+            templates["static"] = static
+        if c.other is not None:
+            other_truth = scenarios.truth_from_capture(trimmed(read(folder / c.other, c.names), markerset), markerset)
+            templates["other take"] = own_labels_model(markerset, other_truth, None)
+        takes.append(Take(c.row, truth, capture.rate, capture.up_axis, markerset, templates, c.arm,
+                          scenario_names, renamed))
+    return takes
+
+
+def synthetic_take():
+    """The synthetic figure's 5-minute 120 Hz walk, its T-pose as the template, in scenario "all"."""
+    from mocaplabel import synthetic
+
+    take = synthetic.make_take("full", frames=36000, rate=120.0, seed=4)
+    return Take(SYNTHETIC, take.truth, 120.0, "Z", take.markerset, {"T-pose": take.model}, ARM_SEGMENTS, ["all"])
+
+
+def parse_list(text, known, what):
+    """A comma-separated option as a list, each entry checked against ``known``."""
+    items = [t.strip().replace("-", " ").replace("_", " ") if what == "template" else t.strip()
+             for t in text.split(",") if t.strip()]
+    unknown = [t for t in items if t not in known]
+    if unknown:
+        raise SystemExit(f"accuracy.py: unknown {what}(s) {', '.join(unknown)} (known: {', '.join(known)})")
+    return items
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--data", type=pathlib.Path, default=DEFAULT_DATA)
-    parser.add_argument("--methods", default="robust,som,som*")
-    parser.add_argument("--scenarios", default=",".join(SCENARIOS))
-    parser.add_argument("--templates", default="static,own", help="static (the static trials), own (the take's labels)")
+    parser.add_argument("--methods", default="robust,som,som*",
+                        help="robust, som, som* (the SOM started from the take's frame)")
+    parser.add_argument("--scenarios", default=",".join(SCENARIOS), help=f"default: {','.join(SCENARIOS)}")
+    parser.add_argument("--templates", default=",".join(TEMPLATES),
+                        help="own (the take's labels), static (the subject's static trial), other static "
+                             "(another subject's), other take (another subject's take); 'other-static' works too")
     parser.add_argument("--sets", default="opensim,c3d", help="opensim (the TRC takes), c3d (the C3D samples)")
-    parser.add_argument("--no-synthetic", action="store_true", help="skip the synthetic everything-at-once take")
+    parser.add_argument("--no-synthetic", action="store_true", help="skip the synthetic take in scenario 'all'")
     parser.add_argument("--markdown", action="store_true", help="print the table as markdown (for the README)")
     parser.add_argument("--matrix", action="store_true",
-                        help="also print, per method, a take x scenario matrix of the worst draws (markdown)")
-    parser.add_argument("--seeds", type=int, default=5,
-                        help="draws per scenario (default 5; each row prints the worst; 1 = the first draw only)")
+                        help="also print, per method, a take x scenario matrix of the worst draws (markdown), "
+                             "marking the robust cells that miss their target")
+    parser.add_argument("--seeds", type=int, default=10,
+                        help="draws per cell (default 10; each row prints the worst; 1 = the first draw only)")
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                        help="worker processes (default: one per core; 1 runs in this process)")
     parser.add_argument("--write-results", action="store_true",
                         help="also write the tables (markdown, with the matrix) into bench/RESULTS.md")
     args = parser.parse_args(argv)
+    if args.seeds < 1 or args.jobs < 1:
+        parser.error("--seeds and --jobs must be at least 1")
     if args.write_results:
         args.markdown = args.matrix = True
     with results_file.recorded("accuracy", "Accuracy (bench/accuracy.py)", args.write_results):
@@ -440,63 +572,137 @@ def main(argv=None) -> int:
 def measure(args) -> int:
     global MARKDOWN
     MARKDOWN = args.markdown
-    methods = [m for m in args.methods.split(",") if m]
-    kinds = [t for t in args.templates.split(",") if t]
-    scenario_names = [s for s in args.scenarios.split(",") if s]
-    sets = [s for s in args.sets.split(",") if s]
+    wall = time.perf_counter()
+    methods = parse_list(args.methods, ["robust", "som", "som*"], "method")
+    kinds = parse_list(args.templates, TEMPLATES, "template")
+    scenario_names = parse_list(args.scenarios, SCENARIOS, "scenario")
+    sets = parse_list(args.sets, ["opensim", "c3d"], "set")
     opensim, c3d = args.data / "opensim", args.data / "c3d_samples"
     have_opensim = "opensim" in sets and (opensim / MARKERSET).is_file()
     have_c3d = "c3d" in sets and c3d.is_dir()
     if not have_opensim and not have_c3d:
         print(f"no labeled takes at {args.data}: nothing to measure")
-    else:
-        print(f"worst of {args.seeds} draws per row (gaps, ghosts, noise and the shuffle drawn anew); "
-              f"'mean': markers right over the draws")
-    if MARKDOWN and (have_opensim or have_c3d):
+    LOADED.clear()
+    if have_opensim:
+        LOADED.extend(opensim_takes(opensim, scenario_names))
+    if have_c3d:
+        LOADED.extend(c3d_takes(c3d, scenario_names))
+    if not args.no_synthetic and "robust" in methods and "all" in scenario_names:
+        LOADED.append(synthetic_take())
+    cells = [(i, name) for i, take in enumerate(LOADED) for name in take.scenarios
+             if runs_of(take, name, kinds_for(take, kinds), methods)]
+    if not cells:
+        return 0
+    print(f"worst of {args.seeds} draws per row (gaps, ghosts, noise, angles, cuts and the shuffle drawn anew); "
+          f"'mean': markers right over the draws")
+    if MARKDOWN:
         print("\n| take | scenario | template | method | markers right | mean | frames right | segment right "
               "| ghosts labeled | back from 5th | |\n|---|---|---|---|---|---|---|---|---|---|---|")
-    elif have_opensim or have_c3d:
-        print(f"{'take':<22}{'scenario':<9}{'template':<9}{'method':<8}{'markers right':>14}{'mean':>9}"
+    else:
+        print(f"{'take':<22}{'scenario':<10}{'template':<13}{'method':<8}{'markers right':>14}{'mean':>9}"
               f"{'frames right':>13}{'segment right':>14}{'ghosts labeled':>15}{'back from 5th':>14}{'seconds':>9}")
-    if have_opensim:
-        opensim_takes(opensim, scenario_names, kinds, methods, args.seeds)
-    if have_c3d:
-        c3d_takes(c3d, scenario_names, kinds, methods, args.seeds)
-    if not args.no_synthetic and "robust" in methods:
-        synthetic_everything(args.seeds)
+    run_cells(cells, kinds, methods, args.seeds, args.jobs)
     for note in NOTES:
         print(f"\n{note}")
     if args.matrix:
         print_matrix()
+    if "robust" in methods:
+        print_summary()
+    print(f"\nwall time {time.perf_counter() - wall:.0f} s ({len(cells)} take x scenario cells, "
+          f"{args.seeds} draw{'s' * (args.seeds != 1)} each, {args.jobs} process{'es' * (args.jobs != 1)})")
     return 0
+
+
+def kinds_for(take, kinds):
+    """The template kinds asked for, and the synthetic take's T-pose."""
+    return kinds + (["T-pose"] if take.row == SYNTHETIC else [])
+
+
+def run_cells(cells, kinds, methods, seeds, jobs):
+    """Every draw of every (take, scenario) cell, in ``jobs`` processes (forked: they inherit
+    LOADED), printed cell by cell in order as the draws come in."""
+    work = [(i, name, d, kinds_for(LOADED[i], kinds), methods) for i, name in cells for d in range(seeds)]
+    pool = None
+    if jobs == 1:
+        outcomes = (run_draw(*w) for w in work)
+    else:
+        pool = concurrent.futures.ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("fork"))
+        futures = [None] * len(work)
+        # the long synthetic draws first, so that none of them finishes last alone
+        for k in sorted(range(len(work)), key=lambda k: -LOADED[work[k][0]].truth.shape[0]):
+            futures[k] = pool.submit(run_draw, *work[k])
+        outcomes = (f.result() for f in futures)
+    try:
+        for i, name in cells:
+            results = collections.defaultdict(list)
+            for _ in range(seeds):
+                for kind, method, scores in next(outcomes):
+                    results[kind, method].append(scores)
+            for (kind, method), rows in results.items():
+                print_row(LOADED[i], name, kind, method, rows)
+            sys.stdout.flush()
+    finally:
+        if pool is not None:
+            pool.shutdown(cancel_futures=True)
+
+
+def cell_text(r, method):
+    """A matrix cell: markers right, (g) ghosts labeled, (b) right from the 5th frame back, x on a
+    robust cell that misses its target."""
+    cell = f"{100 * r['markers']:.2f}"
+    if r["ghosts"] is not None:
+        cell += f" (g {100 * r['ghosts']:.2f})"
+    if r["back"] is not None:
+        cell += f" (b {100 * r['back']:.1f})"
+    return cell + (" x" if method == "robust" and misses(r) else "")
+
+
+def misses(r):
+    """Whether a robust row misses its target."""
+    least = target_markers(r["template"], r["scenario"])
+    return ((least is not None and not r["markers"] >= least) or
+            (r["ghosts"] is not None and r["ghosts"] > TARGET_GHOSTS) or
+            (r["back"] is not None and not r["back"] >= TARGET_BACK))
 
 
 def print_matrix():
     """Per method, one markdown line per take and template, one column per scenario: the worst
     draw's markers right, with the ghosts labeled (g) and the share right from the 5th frame back
-    (b) where the scenario has them; a cell that misses a target of the issue is marked x."""
+    (b) where the scenario has them; a robust cell that misses its target is marked x."""
     for method in dict.fromkeys(r["method"] for r in RESULTS):
         rows = [r for r in RESULTS if r["method"] == method]
-        columns = [s for s in SCENARIOS + ["all"] if any(r["scenario"] == s for r in rows)]
-        print(f"\n{method}, worst of the draws:\n\n| take | template | " + " | ".join(columns) + " |")
+        columns = [s for s in SCENARIOS if any(r["scenario"] == s for r in rows)]
+        print(f"\n{method}, worst of the draws, markers right in %:\n")
+        print("| take | template | " + " | ".join(columns) + " |")
         print("|---|---|" + "---|" * len(columns))
         for key in dict.fromkeys((r["row"], r["template"]) for r in rows):
             cells = []
             for scenario in columns:
                 r = next((r for r in rows if (r["row"], r["template"]) == key and r["scenario"] == scenario), None)
-                if r is None:
-                    cells.append("")
-                    continue
-                cell = f"{100 * r['markers']:.2f}"
-                miss = r["markers"] < TARGET_MARKERS
-                if r["ghosts"] is not None:
-                    cell += f" (g {100 * r['ghosts']:.2f})"
-                    miss |= r["ghosts"] > TARGET_GHOSTS
-                if r["back"] is not None:
-                    cell += f" (b {100 * r['back']:.1f})"
-                    miss |= r["back"] < TARGET_BACK
-                cells.append(cell + (" x" if miss and method == "robust" else ""))
+                cells.append("" if r is None else cell_text(r, method))
             print(f"| {key[0]} | {key[1]} | " + " | ".join(cells) + " |")
+        if method == "robust":
+            print(f"\nx: misses its target: markers right >= {100 * TARGET_OWN:g} % with the own template "
+                  f"({100 * TARGET_OWN_GAPS20:g} % at gaps20), >= {100 * TARGET_OTHER:g} % with another "
+                  f"({', '.join(NOT_JUDGED_OTHER)} not judged); ghosts labeled <= {100 * TARGET_GHOSTS:g} %; "
+                  f"back from 5th >= {100 * TARGET_BACK:g} %.")
+
+
+def print_summary():
+    """How many robust cells meet their target, and the worst cell (fewest markers right among
+    the judged ones) per template kind."""
+    rows = [r for r in RESULTS if r["method"] == "robust"]
+    if not rows:
+        return
+    met = sum(not misses(r) for r in rows)
+    worst = []
+    kinds = dict.fromkeys(TEMPLATES + [r["template"] for r in rows])
+    for kind in kinds:
+        judged = [r for r in rows if r["template"] == kind and target_markers(kind, r["scenario"]) is not None]
+        if judged:
+            r = min(judged, key=lambda r: r["markers"])
+            worst.append(f"{kind}: {r['row']} {r['scenario']} {100 * r['markers']:.2f} %")
+    print(f"\nrobust: {met} of {len(rows)} cells meet their target; worst cell per template: " + "; ".join(worst))
 
 
 if __name__ == "__main__":
