@@ -76,7 +76,7 @@ full-body walk and jump, the Innovative Sports Training lower-body gait (its sta
 "static" template), the Vicon CGM2.4 lower-limb walk and the Eb015 cluster gait; only the MAC walk
 and jump have another subject's take and only the IST gait a static trial. Leading and trailing
 frames seeing none of a set's markers are trimmed (the SOM cannot start on an empty frame). The
-takes are short (134-600 frames): none is subsampled but by "halfrate".
+takes are short (133-600 frames): none is subsampled but by "halfrate".
 Last, unless --no-synthetic: the synthetic figure (a 5-minute 120 Hz walk with waving arms) in
 scenario "all", its own T-pose as the template, robust only: it needs no data folder.
 
@@ -628,8 +628,8 @@ def run_cells(cells, kinds, methods, seeds, jobs):
     else:
         pool = concurrent.futures.ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("fork"))
         futures = [None] * len(work)
-        # the long synthetic draws first, so that none of them finishes last alone
-        for k in sorted(range(len(work)), key=lambda k: -LOADED[work[k][0]].truth.shape[0]):
+        # the long synthetic draws first, so that none of them finishes last alone; the rest in print order
+        for k in sorted(range(len(work)), key=lambda k: LOADED[work[k][0]].row != SYNTHETIC):
             futures[k] = pool.submit(run_draw, *work[k])
         outcomes = (f.result() for f in futures)
     try:
@@ -689,20 +689,23 @@ def print_matrix():
 
 
 def print_summary():
-    """How many robust cells meet their target, and the worst cell (fewest markers right among
-    the judged ones) per template kind."""
+    """How many judged robust cells meet their target (the 10 and 20 % gap cells of a template
+    other than the own are reported only), and the worst cell (fewest markers right among the
+    judged ones) per template kind."""
     rows = [r for r in RESULTS if r["method"] == "robust"]
     if not rows:
         return
-    met = sum(not misses(r) for r in rows)
+    judged = [r for r in rows if target_markers(r["template"], r["scenario"]) is not None
+              or r["ghosts"] is not None or r["back"] is not None]
+    met = sum(not misses(r) for r in judged)
     worst = []
-    kinds = dict.fromkeys(TEMPLATES + [r["template"] for r in rows])
-    for kind in kinds:
-        judged = [r for r in rows if r["template"] == kind and target_markers(kind, r["scenario"]) is not None]
-        if judged:
-            r = min(judged, key=lambda r: r["markers"])
+    for kind in dict.fromkeys(TEMPLATES + [r["template"] for r in rows]):
+        mine = [r for r in rows if r["template"] == kind and target_markers(kind, r["scenario"]) is not None]
+        if mine:
+            r = min(mine, key=lambda r: r["markers"])
             worst.append(f"{kind}: {r['row']} {r['scenario']} {100 * r['markers']:.2f} %")
-    print(f"\nrobust: {met} of {len(rows)} cells meet their target; worst cell per template: " + "; ".join(worst))
+    print(f"\nrobust: {met} of {len(judged)} judged cells meet their target ({len(rows) - len(judged)} reported "
+          f"only); worst cell per template (fewest markers right): " + "; ".join(worst))
 
 
 if __name__ == "__main__":
