@@ -65,6 +65,24 @@ TEST(RobustInitialisation, LabelsAnyHeadingPlaceAndSize) {
   }
 }
 
+// A reflection metres off the body (a light, a shiny wall) must not size or
+// place the template: it would take the extent and the centre with it.
+TEST(RobustInitialisation, AFarReflectionNeitherSizesNorPlacesTheBody) {
+  const SkeletonModel model = figure();
+  const BodyModel body(model);
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  for (const Eigen::RowVector3d& stray :
+       {Eigen::RowVector3d(0.3, 0.2, 2.5 * body.height()), Eigen::RowVector3d(2.0 * body.height(), 0.5, 1.0)}) {
+    Eigen::MatrixX3d points(20, 3);
+    points.topRows(19) = model.rest();
+    points.row(19) = stray;
+    const InitResult res = initialise_frame(body, points, up, 0.05 * body.height());
+    ASSERT_EQ(res.assigned, 19);
+    for (int i = 0; i < 19; ++i) EXPECT_EQ(res.point_of_marker[i], i);
+    EXPECT_NEAR(res.scale, 1.0, 0.05);
+  }
+}
+
 TEST(RobustInitialisation, LabelsLimbsOfAnotherBuild) {
   // The subject's right thigh is 40 % longer and left arm 30 % shorter than
   // the template's (each scaled about its joint): a start that only scales

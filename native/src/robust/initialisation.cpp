@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -20,6 +21,32 @@ const std::vector<double> kLimbScales{1.0, 1.0 / 1.2, 1.2, 1.0 / 1.45, 1.45};
 // The size prior at the largest factor, per marker, in gate^2: nearly one
 // marker left unmatched, so a size change must catch a point to pay off.
 constexpr double kSizePrior = 0.9;
+
+// The points of a frame that can be the body: within `reach` of the
+// frame's median point, across and along the up axis. The median stays on
+// the body while fewer than half the points are strays; a body is no wider
+// or taller than its height from its middle, so `reach` = the template's
+// height keeps every marker of a subject up to twice as tall as half of it.
+// All the points when fewer than three are that near.
+Eigen::MatrixX3d body_points(const Eigen::MatrixX3d& points, const Eigen::Vector3d& up, double reach) {
+  Eigen::Vector3d median;
+  std::vector<double> v(static_cast<size_t>(points.rows()));
+  for (int k = 0; k < 3; ++k) {
+    for (Eigen::Index i = 0; i < points.rows(); ++i) v[static_cast<size_t>(i)] = points(i, k);
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    median[k] = v[v.size() / 2];
+  }
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    const Eigen::Vector3d d = points.row(i).transpose() - median;
+    const double along = d.dot(up);
+    if (std::abs(along) <= reach && (d - along * up).norm() <= reach) keep.push_back(i);
+  }
+  if (keep.size() < 3) return points;
+  Eigen::MatrixX3d out(static_cast<Eigen::Index>(keep.size()), 3);
+  for (size_t k = 0; k < keep.size(); ++k) out.row(static_cast<Eigen::Index>(k)) = points.row(keep[k]);
+  return out;
+}
 
 Eigen::MatrixXd squared_distances(const Eigen::MatrixX3d& a, const Eigen::MatrixX3d& b) {
   Eigen::MatrixXd d(a.rows(), b.rows());
@@ -391,10 +418,13 @@ InitResult initialise_frame(const BodyModel& body, const Eigen::MatrixX3d& point
   const Eigen::RowVector3d rest_mean = body.rest().colwise().mean();
   const Eigen::MatrixX3d centred = trunk_rest.rowwise() - rest_mean;
   const double coarse_gate = 3.0 * gate;
-  const Eigen::VectorXd heights = points * up;
+  // Size and place from the body's points only: a reflection metres away
+  // would stretch the extent and pull the centre off the body.
+  const Eigen::MatrixX3d near = body_points(points, up, body.height());
+  const Eigen::VectorXd heights = near * up;
   const double extent = heights.maxCoeff() - heights.minCoeff();
   const double scale = std::clamp(extent / body.height(), 0.5, 2.0);
-  const Eigen::Vector3d centre = points.colwise().mean().transpose();
+  const Eigen::Vector3d centre = near.colwise().mean().transpose();
 
   // The template's long axis is vertical but its sign is unknown: try both.
   double best = 2.0;
