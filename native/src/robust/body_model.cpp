@@ -116,6 +116,17 @@ void BodyModel::build_neighbours() {
       }
 }
 
+double distance_tolerance(double length, bool across_joint, double tolerance, double slack) {
+  return tolerance + slack * length * (across_joint ? 3.0 : 1.0);
+}
+
+double distance_tolerance(const Neighbour& n, double tolerance, double slack) {
+  const double loose = distance_tolerance(n.length, n.across_joint, tolerance, slack);
+  // Across a joint the take itself shows how far the distance moves with the
+  // joint's angle (measured from the first sweep's confident labels).
+  return n.across_joint ? std::max(loose, tolerance + n.spread) : loose;
+}
+
 void BodyModel::set_shape(size_t i, const Eigen::MatrixX3d& shape) {
   fit_sets_[i].shape = shape;
   fit_sets_[i].lengths = pair_lengths(shape);

@@ -97,10 +97,7 @@ int exchange_stretches(const std::vector<Group>& pairs, const BodyModel& body, c
   const double steady_spread = tracker_detail::kSteadyJointSpread * tolerance;
   if (pairs.empty()) return 0;
   const auto& neighbours = body.neighbours();
-  auto tol = [&](const Neighbour& n) {
-    const double t = tolerance + slack * n.length * (n.across_joint ? 3.0 : 1.0);
-    return n.across_joint ? std::max(t, tolerance + n.spread) : t;
-  };
+  auto tol = [&](const Neighbour& n) { return distance_tolerance(n, tolerance, slack); };
   const int n_markers = body.marker_count();
   std::vector<Index> slot_of(static_cast<size_t>(n_markers));
   auto fill_slots = [&](Index f) {
@@ -157,7 +154,7 @@ int exchange_stretches(const std::vector<Group>& pairs, const BodyModel& body, c
         e.steady_floor += 1.0;
         continue;
       }
-      const double qs = off / (tolerance + slack * n.length);
+      const double qs = off / distance_tolerance(n.length, false, tolerance, slack);
       e.steady += qs * qs;
       e.steady_floor += 1.0;
     }

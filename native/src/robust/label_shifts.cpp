@@ -47,7 +47,8 @@ double set_errors(const FitSet& set, const PointFrames& take, Index f, const std
       const Index a = place[static_cast<size_t>(i)], b = place[static_cast<size_t>(j)];
       if (a < 0 || b < 0) continue;
       const double length = set.lengths(i, j);
-      const double q = ((take.at(f, a) - take.at(f, b)).norm() - length) / (tolerance + slack * length);
+      const double q =
+          ((take.at(f, a) - take.at(f, b)).norm() - length) / distance_tolerance(length, false, tolerance, slack);
       e += q * q;
       *pairs += 1.0;
     }
@@ -113,7 +114,8 @@ int one_round(const BodyModel& body, const PointFrames& take, const std::int32_t
     for (const auto& n : neighbours[static_cast<size_t>(m)]) {
       const Index t = slot_of[static_cast<size_t>(n.marker)];
       if (!n.across_joint || t < 0) continue;
-      const double q = ((take.at(f, s) - take.at(f, t)).norm() - n.length) / (tolerance + 3.0 * slack * n.length);
+      const double q =
+          ((take.at(f, s) - take.at(f, t)).norm() - n.length) / distance_tolerance(n.length, true, tolerance, slack);
       e += q * q;
       if (count) *count += 1.0;
     }

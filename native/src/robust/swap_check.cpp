@@ -248,7 +248,7 @@ int exchange_by_neighbours(const BodyModel& body, const PointFrames& take, std::
         const Index s = slot_of[static_cast<size_t>(r.marker)];
         if (s < 0 || r.marker == m || r.marker == skip) continue;
         const double length = (rest.row(m) - rest.row(r.marker)).norm();
-        const double tol = tolerance + slack * length * (r.joint ? 3.0 : 1.0);
+        const double tol = distance_tolerance(length, r.joint, tolerance, slack);
         const double q = ((x - take.at(f, s)).norm() - length) / tol;
         e += q * q;
         ++*used;

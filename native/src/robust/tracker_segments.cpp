@@ -207,12 +207,7 @@ void Tracker::undo_exchange(const FitSet& set, const std::vector<int>& rows, con
   state_[static_cast<size_t>(ma)].has_vel = state_[static_cast<size_t>(mb)].has_vel = false;
 }
 
-double Tracker::tolerance(const Neighbour& n) const {
-  const double slack = length_tol_ + params_.length_slack * n.length * (n.across_joint ? 3.0 : 1.0);
-  // Across a joint the take itself shows how far the distance moves with the
-  // joint's angle (measured from the first sweep's confident labels).
-  return n.across_joint ? std::max(slack, length_tol_ + n.spread) : slack;
-}
+double Tracker::tolerance(const Neighbour& n) const { return distance_tolerance(n, length_tol_, params_.length_slack); }
 
 bool Tracker::distances_agree(int marker, Index row) const {
   for (const auto& n : body_.neighbours()[static_cast<size_t>(marker)]) {

@@ -35,6 +35,15 @@ struct Neighbour {
   double spread = 0.0;  // measured variation of the distance (FitSet::spread), 0 when unknown
 };
 
+// How far a reference distance of `length` may stray on the subject: the
+// one tolerance rule of every stage. `tolerance` (soft tissue, noise) plus
+// `slack` times the length, three times that across a joint (RobustParams
+// length_tolerance and length_slack, in metres). Metres.
+double distance_tolerance(double length, bool across_joint, double tolerance, double slack);
+// The same for a neighbour, and across a joint at least what the take
+// showed the distance vary (Neighbour::spread).
+double distance_tolerance(const Neighbour& n, double tolerance, double slack);
+
 class BodyModel {
  public:
   explicit BodyModel(const SkeletonModel& model);
