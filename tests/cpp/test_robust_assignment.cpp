@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "mocaplabel/robust/assignment.hpp"
+#include "robust/assignment.hpp"
 
 namespace mocaplabel::robust {
 namespace {

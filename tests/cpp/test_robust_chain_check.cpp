@@ -12,9 +12,9 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
-#include "mocaplabel/robust/body_model.hpp"
-#include "mocaplabel/robust/chain_check.hpp"
 #include "mocaplabel/skeleton/skeleton_model.hpp"
+#include "robust/body_model.hpp"
+#include "robust/chain_check.hpp"
 #include "test_robust_figure.hpp"
 
 namespace mocaplabel::robust {

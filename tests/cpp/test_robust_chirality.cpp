@@ -13,9 +13,9 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
-#include "mocaplabel/robust/body_model.hpp"
-#include "mocaplabel/robust/chirality_check.hpp"
-#include "mocaplabel/robust/swap_check.hpp"
+#include "robust/body_model.hpp"
+#include "robust/chirality_check.hpp"
+#include "robust/swap_check.hpp"
 #include "test_robust_figure.hpp"
 
 namespace mocaplabel::robust {

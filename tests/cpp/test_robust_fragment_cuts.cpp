@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "mocaplabel/robust/fragment_cuts.hpp"
+#include "robust/fragment_cuts.hpp"
 
 namespace mocaplabel::robust {
 namespace {

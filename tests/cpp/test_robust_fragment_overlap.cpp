@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "mocaplabel/robust/fragment_overlap.hpp"
+#include "robust/fragment_overlap.hpp"
 
 namespace mocaplabel::robust {
 namespace {

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "mocaplabel/robust/fragment_vote.hpp"
+#include "robust/fragment_vote.hpp"
 
 namespace mocaplabel::robust {
 namespace {

@@ -9,8 +9,8 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
-#include "mocaplabel/robust/body_model.hpp"
-#include "mocaplabel/robust/initialisation.hpp"
+#include "robust/body_model.hpp"
+#include "robust/initialisation.hpp"
 #include "test_robust_figure.hpp"
 
 namespace mocaplabel::robust {

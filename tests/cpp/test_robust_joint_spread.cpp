@@ -10,8 +10,8 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
-#include "mocaplabel/robust/body_model.hpp"
-#include "mocaplabel/robust/subject_geometry.hpp"
+#include "robust/body_model.hpp"
+#include "robust/subject_geometry.hpp"
 #include "test_robust_figure.hpp"
 
 namespace mocaplabel::robust {

@@ -9,9 +9,9 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
-#include "mocaplabel/robust/body_model.hpp"
-#include "mocaplabel/robust/label_shifts.hpp"
 #include "mocaplabel/skeleton/skeleton_model.hpp"
+#include "robust/body_model.hpp"
+#include "robust/label_shifts.hpp"
 #include "test_robust_figure.hpp"
 
 namespace mocaplabel::robust {

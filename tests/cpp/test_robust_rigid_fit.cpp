@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
-#include "mocaplabel/robust/rigid_fit.hpp"
+#include "robust/rigid_fit.hpp"
 
 namespace mocaplabel::robust {
 namespace {

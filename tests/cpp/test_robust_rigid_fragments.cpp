@@ -9,8 +9,8 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
-#include "mocaplabel/robust/body_model.hpp"
-#include "mocaplabel/robust/rigid_fragments.hpp"
+#include "robust/body_model.hpp"
+#include "robust/rigid_fragments.hpp"
 
 namespace mocaplabel::robust {
 namespace {

@@ -8,8 +8,8 @@
 
 #include <gtest/gtest.h>
 
-#include "mocaplabel/robust/body_model.hpp"
-#include "mocaplabel/robust/seed_check.hpp"
+#include "robust/body_model.hpp"
+#include "robust/seed_check.hpp"
 #include "test_robust_figure.hpp"
 
 namespace mocaplabel::robust {

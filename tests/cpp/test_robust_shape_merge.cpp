@@ -9,9 +9,9 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
-#include "mocaplabel/robust/body_model.hpp"
-#include "mocaplabel/robust/shape_merge.hpp"
-#include "mocaplabel/robust/structure_search.hpp"
+#include "robust/body_model.hpp"
+#include "robust/shape_merge.hpp"
+#include "robust/structure_search.hpp"
 #include "test_robust_figure.hpp"
 
 namespace mocaplabel::robust {

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "mocaplabel/robust/take_pieces.hpp"
+#include "robust/take_pieces.hpp"
 
 namespace mocaplabel::robust {
 namespace {

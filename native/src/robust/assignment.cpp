@@ -1,4 +1,4 @@
-#include "mocaplabel/robust/assignment.hpp"
+#include "robust/assignment.hpp"
 
 #include <algorithm>
 #include <limits>

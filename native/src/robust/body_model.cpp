@@ -1,4 +1,4 @@
-#include "mocaplabel/robust/body_model.hpp"
+#include "robust/body_model.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "mocaplabel/robust/chain_check.hpp"
+#include "robust/chain_check.hpp"
 
 #include <algorithm>
 #include <array>

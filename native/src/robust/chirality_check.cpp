@@ -1,4 +1,4 @@
-#include "mocaplabel/robust/chirality_check.hpp"
+#include "robust/chirality_check.hpp"
 
 #include <Eigen/Geometry>
 
@@ -6,8 +6,8 @@
 #include <cmath>
 #include <vector>
 
-#include "mocaplabel/robust/rigid_fit.hpp"
 #include "robust/label_samples.hpp"
+#include "robust/rigid_fit.hpp"
 
 namespace mocaplabel::robust {
 namespace {

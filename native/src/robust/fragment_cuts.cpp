@@ -1,4 +1,4 @@
-#include "mocaplabel/robust/fragment_cuts.hpp"
+#include "robust/fragment_cuts.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "mocaplabel/robust/fragment_overlap.hpp"
+#include "robust/fragment_overlap.hpp"
 
 #include <algorithm>
 #include <tuple>

@@ -1,4 +1,4 @@
-#include "mocaplabel/robust/fragment_vote.hpp"
+#include "robust/fragment_vote.hpp"
 
 #include <algorithm>
 #include <unordered_map>

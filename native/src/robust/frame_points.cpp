@@ -1,4 +1,4 @@
-#include "mocaplabel/robust/frame_points.hpp"
+#include "robust/frame_points.hpp"
 
 namespace mocaplabel::robust {
 

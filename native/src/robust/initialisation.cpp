@@ -1,4 +1,4 @@
-#include "mocaplabel/robust/initialisation.hpp"
+#include "robust/initialisation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,8 +7,8 @@
 
 #include <Eigen/Geometry>
 
-#include "mocaplabel/robust/assignment.hpp"
-#include "mocaplabel/robust/rigid_fit.hpp"
+#include "robust/assignment.hpp"
+#include "robust/rigid_fit.hpp"
 
 namespace mocaplabel::robust {
 namespace {

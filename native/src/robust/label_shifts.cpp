@@ -1,4 +1,4 @@
-#include "mocaplabel/robust/label_shifts.hpp"
+#include "robust/label_shifts.hpp"
 
 #include <algorithm>
 #include <map>

@@ -11,9 +11,9 @@
 
 #include "mocaplabel/core/point_frames.hpp"
 #include "mocaplabel/core/progress.hpp"
-#include "mocaplabel/robust/body_model.hpp"
 #include "mocaplabel/robust/robust_params.hpp"
-#include "mocaplabel/robust/take_pieces.hpp"
+#include "robust/body_model.hpp"
+#include "robust/take_pieces.hpp"
 #include "start.hpp"
 
 namespace mocaplabel::robust {

@@ -1,4 +1,4 @@
-#include "mocaplabel/robust/rigid_fit.hpp"
+#include "robust/rigid_fit.hpp"
 
 #include <Eigen/LU>
 #include <Eigen/SVD>

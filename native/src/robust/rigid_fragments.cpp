@@ -1,4 +1,4 @@
-#include "mocaplabel/robust/rigid_fragments.hpp"
+#include "robust/rigid_fragments.hpp"
 
 #include <algorithm>
 #include <cmath>

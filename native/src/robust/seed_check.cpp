@@ -1,9 +1,9 @@
-#include "mocaplabel/robust/seed_check.hpp"
+#include "robust/seed_check.hpp"
 
 #include <vector>
 
-#include "mocaplabel/robust/frame_points.hpp"
-#include "mocaplabel/robust/initialisation.hpp"
+#include "robust/frame_points.hpp"
+#include "robust/initialisation.hpp"
 
 namespace mocaplabel::robust {
 

@@ -1,10 +1,10 @@
-#include "mocaplabel/robust/shape_merge.hpp"
+#include "robust/shape_merge.hpp"
 
 #include <algorithm>
 #include <cstring>
 #include <vector>
 
-#include "mocaplabel/robust/rigid_fit.hpp"
+#include "robust/rigid_fit.hpp"
 #include "robust/tracker_constants.hpp"
 
 namespace mocaplabel::robust {

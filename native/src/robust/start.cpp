@@ -4,7 +4,7 @@
 #include <cmath>
 #include <vector>
 
-#include "mocaplabel/robust/frame_points.hpp"
+#include "robust/frame_points.hpp"
 
 namespace mocaplabel::robust {
 Start choose_start(const BodyModel& templ, const PointFrames& take, const Eigen::Vector3d& up, double gate, int n) {

@@ -10,8 +10,8 @@
 #include <Eigen/Core>
 
 #include "mocaplabel/core/point_frames.hpp"
-#include "mocaplabel/robust/body_model.hpp"
-#include "mocaplabel/robust/initialisation.hpp"
+#include "robust/body_model.hpp"
+#include "robust/initialisation.hpp"
 
 namespace mocaplabel::robust {
 

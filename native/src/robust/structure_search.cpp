@@ -1,4 +1,4 @@
-#include "mocaplabel/robust/structure_search.hpp"
+#include "robust/structure_search.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "mocaplabel/robust/subject_geometry.hpp"
+#include "robust/subject_geometry.hpp"
 
 #include <algorithm>
 #include <cmath>

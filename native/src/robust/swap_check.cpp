@@ -1,4 +1,4 @@
-#include "mocaplabel/robust/swap_check.hpp"
+#include "robust/swap_check.hpp"
 
 #include <Eigen/Geometry>
 
@@ -6,8 +6,8 @@
 #include <limits>
 #include <vector>
 
-#include "mocaplabel/robust/rigid_fit.hpp"
 #include "robust/label_samples.hpp"
+#include "robust/rigid_fit.hpp"
 
 namespace mocaplabel::robust {
 namespace {

@@ -1,4 +1,4 @@
-#include "mocaplabel/robust/sweep_merge.hpp"
+#include "robust/sweep_merge.hpp"
 
 #include <algorithm>
 #include <vector>

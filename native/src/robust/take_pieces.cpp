@@ -1,4 +1,4 @@
-#include "mocaplabel/robust/take_pieces.hpp"
+#include "robust/take_pieces.hpp"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "mocaplabel/robust/tracker.hpp"
+#include "robust/tracker.hpp"
 
 #include "robust/tracker_constants.hpp"
 
@@ -6,10 +6,10 @@
 #include <cmath>
 #include <limits>
 
-#include "mocaplabel/robust/assignment.hpp"
-#include "mocaplabel/robust/initialisation.hpp"
-#include "mocaplabel/robust/rigid_fit.hpp"
-#include "mocaplabel/robust/structure_search.hpp"
+#include "robust/assignment.hpp"
+#include "robust/initialisation.hpp"
+#include "robust/rigid_fit.hpp"
+#include "robust/structure_search.hpp"
 
 namespace mocaplabel::robust {
 

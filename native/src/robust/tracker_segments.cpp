@@ -4,9 +4,9 @@
 #include <cmath>
 #include <limits>
 
-#include "mocaplabel/robust/rigid_fit.hpp"
-#include "mocaplabel/robust/structure_search.hpp"
-#include "mocaplabel/robust/tracker.hpp"
+#include "robust/rigid_fit.hpp"
+#include "robust/structure_search.hpp"
+#include "robust/tracker.hpp"
 #include "robust/tracker_constants.hpp"
 
 namespace mocaplabel::robust {

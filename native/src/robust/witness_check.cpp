@@ -1,4 +1,4 @@
-#include "mocaplabel/robust/witness_check.hpp"
+#include "robust/witness_check.hpp"
 
 #include <algorithm>
 #include <array>

@@ -14,7 +14,7 @@
 #include <Eigen/Core>
 
 #include "mocaplabel/core/point_frames.hpp"
-#include "mocaplabel/robust/body_model.hpp"
+#include "robust/body_model.hpp"
 
 namespace mocaplabel::robust {
 

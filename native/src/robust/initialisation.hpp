@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-#include "mocaplabel/robust/body_model.hpp"
+#include "robust/body_model.hpp"
 
 namespace mocaplabel::robust {
 

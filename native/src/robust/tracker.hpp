@@ -17,9 +17,9 @@
 #include <Eigen/Core>
 
 #include "mocaplabel/core/point_frames.hpp"
-#include "mocaplabel/robust/body_model.hpp"
-#include "mocaplabel/robust/frame_points.hpp"
 #include "mocaplabel/robust/robust_params.hpp"
+#include "robust/body_model.hpp"
+#include "robust/frame_points.hpp"
 
 namespace mocaplabel::robust {
 

@@ -13,7 +13,7 @@
 #include <cstdint>
 
 #include "mocaplabel/core/point_frames.hpp"
-#include "mocaplabel/robust/body_model.hpp"
+#include "robust/body_model.hpp"
 
 namespace mocaplabel::robust {
 
