@@ -33,7 +33,7 @@ labels, shuffles each frame's points and cuts trajectories into fragments at eve
 Every scenario runs with every template the take has (column "template"):
 
     own           the take's own labels: its fullest labeled frame (as a lab labeling one frame or
-                  a previous labeled trial of the same session would give); markers that frame
+                  a previous labeled trial of the same capture day would give); markers that frame
                   lacks are placed from the static trial, fitted rigidly onto it
     static        the same subject's static trial (the OpenSim takes; the IST gait's static pose)
     other static  another subject's static trial (subject01_walk1 from subject02_static.trc,
