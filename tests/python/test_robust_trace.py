@@ -35,7 +35,7 @@ def test_every_label_is_traced_to_a_stage_and_the_trace_changes_nothing(damaged)
     assert (traced.changed_by[labeled] >= 0).all(), "a label no stage wrote"
     # The start labels one frame; the first sweep every other one.
     start = traced.changed_by == traced.stage_names.index("start")
-    assert 0 < np.unique(np.nonzero(start)[0]).size <= 1 or not start.any()
+    assert np.unique(np.nonzero(start)[0]).size <= 1
     assert (traced.changed_by == traced.stage_names.index("first_sweep")).sum() > 0.5 * labeled.sum()
 
 

@@ -53,6 +53,16 @@ def _present(truth: np.ndarray) -> np.ndarray:
     return np.isfinite(truth).all(axis=2)
 
 
+def _check_share(share: float) -> None:
+    if not 0.0 <= share < 1.0:
+        raise ValueError("share must be in [0, 1)")
+
+
+def _check_lengths(min_len: int, max_len: int) -> None:
+    if not 1 <= min_len <= max_len:
+        raise ValueError("need 1 <= min_len <= max_len")
+
+
 def truth_from_capture(capture: Capture, markerset: MarkerSet) -> np.ndarray:
     """(frames, markers, 3) float32 of a labeled capture's columns in marker-set order.
 
@@ -83,10 +93,8 @@ def random_gaps(truth, share: float = 0.05, min_len: int = 1, max_len: int = 10,
     newly removed samples count, so the removed share equals ``share`` up to
     the last gap (which is cut to hit the target exactly).
     """
-    if not 0.0 <= share < 1.0:
-        raise ValueError("share must be in [0, 1)")
-    if not 1 <= min_len <= max_len:
-        raise ValueError("need 1 <= min_len <= max_len")
+    _check_share(share)
+    _check_lengths(min_len, max_len)
     out = _truth(truth)
     rng = _generator(rng)
     present = _present(out)
@@ -172,8 +180,7 @@ def make_ghosts(truth, n_per_frame: float = 3.0, rng=None, near: float = 0.3,
     """
     if n_per_frame < 0 or not 0 < min_dist <= near:
         raise ValueError("need n_per_frame >= 0 and 0 < min_dist <= near")
-    if not 1 <= min_len <= max_len:
-        raise ValueError("need 1 <= min_len <= max_len")
+    _check_lengths(min_len, max_len)
     truth = np.asarray(truth, dtype=np.float32)
     rng = _generator(rng)
     frames = truth.shape[0]
@@ -249,8 +256,7 @@ def drifting_ghosts(truth, n_per_frame: float = 2.5, rng=None, min_dist: float =
     """
     if n_per_frame < 0 or not 0 < min_dist <= max_dist or drift < 0:
         raise ValueError("need n_per_frame >= 0, 0 < min_dist <= max_dist and drift >= 0")
-    if not 1 <= min_len <= max_len:
-        raise ValueError("need 1 <= min_len <= max_len")
+    _check_lengths(min_len, max_len)
     truth = np.asarray(truth, dtype=np.float32)
     rng = _generator(rng)
     frames = truth.shape[0]
@@ -289,8 +295,7 @@ def static_reflections(truth, n_per_frame: float = 0.5, rng=None, min_dist: floa
     """
     if n_per_frame < 0 or not 0 < min_dist <= max_dist:
         raise ValueError("need n_per_frame >= 0 and 0 < min_dist <= max_dist")
-    if not 1 <= min_len <= max_len:
-        raise ValueError("need 1 <= min_len <= max_len")
+    _check_lengths(min_len, max_len)
     if up_axis not in _UP:
         raise ValueError(f"up_axis must be one of {', '.join(_UP)}")
     truth = np.asarray(truth, dtype=np.float32)
@@ -327,10 +332,8 @@ def occlusions(truth, share: float = 0.03, min_len: int = 10, max_len: int = 60,
     marker's group, or a random part of it of at least two markers (the whole group when it
     has fewer); None: the picked marker and its 1-4 nearest markers seen in that frame.
     """
-    if not 0.0 <= share < 1.0:
-        raise ValueError("share must be in [0, 1)")
-    if not 1 <= min_len <= max_len:
-        raise ValueError("need 1 <= min_len <= max_len")
+    _check_share(share)
+    _check_lengths(min_len, max_len)
     out = _truth(truth)
     rng = _generator(rng)
     present = _present(out)

@@ -24,10 +24,11 @@ constexpr double kSizePrior = 0.9;
 
 // The points of a frame that can be the body: within `reach` of the
 // frame's median point, across and along the up axis. The median stays on
-// the body while fewer than half the points are strays; a body is no wider
-// or taller than its height from its middle, so `reach` = the template's
-// height keeps every marker of a subject up to twice as tall as half of it.
-// All the points when fewer than three are that near.
+// the body while fewer than half the points are strays, and every marker
+// lies within about half the subject's height of the body's middle (the arm
+// span is about the height), so `reach` = the template's height keeps every
+// marker of a subject up to twice the template's size. All the points when
+// fewer than three are that near.
 Eigen::MatrixX3d body_points(const Eigen::MatrixX3d& points, const Eigen::Vector3d& up, double reach) {
   Eigen::Vector3d median;
   std::vector<double> v(static_cast<size_t>(points.rows()));
