@@ -80,6 +80,9 @@ takes are short (133-600 frames): none is subsampled but by "halfrate".
 Last, unless --no-synthetic: the synthetic figure (a 5-minute 120 Hz walk with waving arms) in
 scenario "all", its own T-pose as the template, robust only: it needs no data folder.
 
+--param KEY=VALUE (repeatable) sets a parameter of the robust method, e.g. chain_check=false to
+see what a stage is worth (docs/labeling.md lists the stages and their switches).
+
 --matrix prints, per method, a take x scenario matrix of the worst draws (markdown) and marks with
 x each robust cell that misses its target (TARGETS): with the own template at least 99.9 % of the
 marker samples right in every scenario up to 10 % gaps and 99.5 % at 20 % gaps; with another
@@ -107,6 +110,7 @@ import zlib
 import numpy as np
 
 from mocaplabel import labeling, scenarios, scoring
+from mocaplabel.cli import BadInput, parse_params
 from mocaplabel.markerset import load_markerset
 from mocaplabel.template import model_from_capture
 
@@ -178,6 +182,7 @@ SYNTHETIC = "synthetic 5 min 120Hz"
 MARKDOWN = False  # --markdown: rows as a markdown table, notes after it
 NOTES: list[str] = []
 RESULTS: list[dict] = []  # every printed row, for --matrix and the summary
+ROBUST_PARAMS: dict[str, str] = {}  # --param: the robust method's parameters (e.g. a stage switched off)
 
 # Targets of the robust method, worst draw: markers right by template kind and scenario (None: not
 # judged), ghosts labeled at most, share right from the 5th frame back at least.
@@ -357,7 +362,7 @@ def label_and_score(method, model, take, draw, recorded=None):
     try:
         use = first_frame_model(take.markerset, draw, model) if method == "som*" else model
         lab = labeling.label_points(use, raw.points, method=method.rstrip("*"), fragments=raw.fragments,
-                                    up_axis=take.up_axis)
+                                    up_axis=take.up_axis, params=ROBUST_PARAMS if method == "robust" else None)
     except (AttributeError, NotImplementedError):  # a method not built into this module
         return None
     seconds = time.perf_counter() - start
@@ -558,11 +563,22 @@ def main(argv=None) -> int:
                         help="draws per cell (default 10; each row prints the worst; 1 = the first draw only)")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
                         help="worker processes (default: one per core; 1 runs in this process)")
+    parser.add_argument("--param", action="append", default=[], metavar="KEY=VALUE",
+                        help="a parameter of the robust method (repeatable), e.g. chain_check=false to measure "
+                             "what a stage is worth")
     parser.add_argument("--write-results", action="store_true",
                         help="also write the tables (markdown, with the matrix) into bench/RESULTS.md")
     args = parser.parse_args(argv)
     if args.seeds < 1 or args.jobs < 1:
         parser.error("--seeds and --jobs must be at least 1")
+    if args.write_results and args.param:
+        parser.error("--write-results records the defaults: drop --param")
+    try:  # unknown keys and bad values fail here, not in every worker
+        ROBUST_PARAMS.clear()
+        ROBUST_PARAMS.update(parse_params(args.param))
+        labeling.make_params("robust", ROBUST_PARAMS)
+    except (BadInput, ValueError) as e:
+        parser.error(str(e))
     if args.write_results:
         args.markdown = args.matrix = True
     with results_file.recorded("accuracy", "Accuracy (bench/accuracy.py)", args.write_results):
