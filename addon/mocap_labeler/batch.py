@@ -160,6 +160,7 @@ def run(args: argparse.Namespace, log=print) -> None:
     result = job.write(scene, armature=not args.no_armature)
     ops_label.store_result(scene.mocaplabel, result)
     log(f"mocap_labeler: {result.summary}")
+    log(f"mocap_labeler: {result.subject.summary()}")
     if args.export:
         labeled = result.markers_only()
         up_axis = take.capture.meta.get("file_up_axis", "Z")

@@ -7,6 +7,8 @@ In background mode timers never fire, so execute() does the whole job at once.
 
 from __future__ import annotations
 
+import json
+
 import threading
 
 import bpy
@@ -34,6 +36,8 @@ def store_result(settings, result: pipeline.LabelResult) -> None:
         item.labeled_share = float(share) * 100.0
         item.mean_confidence = float(conf)
     settings.result_summary = result.summary
+    settings.result_subject = result.subject.summary()
+    settings.result_segment_scales = json.dumps(result.subject.segment_scales())
     settings.result_collection = result.collection
     settings.result_armature = result.armature
 

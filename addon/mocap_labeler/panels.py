@@ -3,6 +3,8 @@ its parameters, the Label button, and the last run's per-marker results."""
 
 from __future__ import annotations
 
+import json
+
 import bpy
 
 from .ops_label import MOCAPLABEL_OT_label
@@ -104,6 +106,8 @@ class MOCAPLABEL_PT_results(_MocapPanel, bpy.types.Panel):
         settings = context.scene.mocaplabel
         layout = self.layout
         layout.label(text=settings.result_summary)
+        if settings.result_subject:
+            draw_subject(layout, settings)
         if settings.result_collection is not None:
             layout.label(text=f"Markers: {settings.result_collection.name}", icon="OUTLINER_COLLECTION")
         if settings.result_armature is not None:
@@ -113,6 +117,25 @@ class MOCAPLABEL_PT_results(_MocapPanel, bpy.types.Panel):
             header.label(text=text)
         layout.template_list("MOCAPLABEL_UL_marker_results", "", settings, "results", settings, "results_index",
                              rows=6)
+
+
+def draw_subject(layout, settings):
+    """The subject's measured size, and on demand each segment's (over the template's)."""
+    box = layout.box()
+    row = box.row()
+    row.prop(settings, "show_segment_scales", text="", emboss=False,
+             icon="TRIA_DOWN" if settings.show_segment_scales else "TRIA_RIGHT")
+    row.label(text=settings.result_subject.partition(";")[0].capitalize(), icon="ARMATURE_DATA")
+    if not settings.show_segment_scales:
+        return
+    try:
+        scales = json.loads(settings.result_segment_scales or "{}")
+    except ValueError:
+        scales = {}
+    for name, scale in scales.items():
+        line = box.row()
+        line.label(text=name)
+        line.label(text=f"{scale:.3f} x")
 
 
 classes = (

@@ -13,6 +13,7 @@ scene_write, rig_template); this module only strings the steps together.
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
 import time
 from typing import Callable, Optional
@@ -31,6 +32,8 @@ PROP_FRAMES = "mocaplabel_frames"
 PROP_TIME0 = "mocaplabel_time0"
 PROP_TIME_STEP = "mocaplabel_time_step"
 PROP_UP_AXIS = "mocaplabel_file_up_axis"
+# On the labeled collection: the subject as the take measures it (mocaplabel.subject), as JSON.
+PROP_SUBJECT = "mocaplabel_subject"
 
 
 @dataclasses.dataclass
@@ -167,6 +170,7 @@ class LabelResult:
     labeled_share: np.ndarray
     mean_confidence: np.ndarray
     seconds: float
+    subject: object  # mocaplabel.subject.SubjectMeasure
     collection: object = None
     armature: object = None
 
@@ -212,7 +216,7 @@ class LabelJob:
 
     def result(self) -> LabelResult:
         """The labeled capture and per-marker numbers (no bpy)."""
-        from .mocaplabel import assemble
+        from .mocaplabel import assemble, subject
 
         if self.labeling is None:
             raise RuntimeError("run() first")
@@ -220,8 +224,9 @@ class LabelJob:
         markers = list(self.model.marker_set.marker_names)
         share, conf = marker_summary(np.asarray(self.labeling.labels), np.asarray(self.labeling.confidence),
                                      len(markers))
+        measure = subject.measure_subject(self.model, self.take.capture.points, self.labeling.labels)
         return LabelResult(labeled=labeled, markers=markers, labeled_share=share, mean_confidence=conf,
-                           seconds=self.seconds)
+                           seconds=self.seconds, subject=measure)
 
     def write(self, scene, armature: bool = True, name: str | None = None) -> LabelResult:
         """Writes the labeled empties (and the animated armature) as new objects."""
@@ -238,6 +243,7 @@ class LabelJob:
         result.collection = scene_write.write_labeled_empties(scene, labeled, confidence, times,
                                                               f"{name} labeled")
         remember_timing(result.collection, self.take)
+        result.collection[PROP_SUBJECT] = json.dumps(result.subject.as_dict())
         if armature:
             result.armature = scene_write.write_armature_animation(scene, self.rig, self.model, labeled,
                                                                    times, f"{name} skeleton")

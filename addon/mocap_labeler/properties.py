@@ -146,6 +146,11 @@ class MOCAPLABEL_PG_settings(PropertyGroup):
     results: CollectionProperty(type=MOCAPLABEL_PG_marker_result)
     results_index: IntProperty()
     result_summary: StringProperty(name="Summary")
+    result_subject: StringProperty(name="Subject", description="The subject's size as the labeled take measures "
+                                   "it, relative to the template's")
+    # {segment: size over the template's} as JSON (mocaplabel.subject.SubjectMeasure.segment_scales)
+    result_segment_scales: StringProperty(name="Segment sizes")
+    show_segment_scales: BoolProperty(name="Segment sizes", default=False)
     result_collection: PointerProperty(name="Labeled markers", type=bpy.types.Collection)
     result_armature: PointerProperty(name="Animated armature", type=bpy.types.Object)
 

@@ -92,6 +92,19 @@ def test_one_empty_per_marker_keyed_only_where_labeled(labeled_rig_scene):
     assert "markers over 160 frames" in settings.result_summary
 
 
+def test_the_subject_measured_is_kept_with_the_result(labeled_rig_scene):
+    """The fixture's rig is the subject's own: the take measures it at the rig's size."""
+    import json
+
+    from mocap_labeler import pipeline
+
+    settings = bpy.context.scene.mocaplabel
+    measured = json.loads(settings.result_collection[pipeline.PROP_SUBJECT])
+    assert measured["scale"] == pytest.approx(1.0, abs=0.01)
+    assert settings.result_subject.startswith(f"subject: {measured['scale']:.3f} x the template's size")
+    assert json.loads(settings.result_segment_scales) == pytest.approx(measured["segment_scales"])
+
+
 def test_armature_follows_the_markers(labeled_rig_scene):
     settings = bpy.context.scene.mocaplabel
     arm = settings.result_armature

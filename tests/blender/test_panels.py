@@ -19,7 +19,7 @@ class RecordingLayout:
     def column(self, **_kw):
         return RecordingLayout(self.log)
 
-    row = column
+    row = box = column
 
     def prop(self, data, name, **_kw):
         assert name in data.bl_rna.properties, f"{type(data).__name__} has no property '{name}'"
@@ -81,6 +81,20 @@ def test_results_panel_shows_the_last_run(empty_scene):
     panels.MOCAPLABEL_UL_marker_results.draw_item(None, bpy.context, RecordingLayout(row), settings, item, 0,
                                                   settings, "results_index", 0)
     assert ("label", "97.5 %") in row and ("label", "0.80") in row
+    assert not any("Subject" in text for _kind, text in log)  # no run measured a subject yet
+
+
+def test_results_panel_shows_the_subject_and_on_demand_each_segment(empty_scene):
+    settings = empty_scene.mocaplabel
+    settings.result_summary = "2 markers over 10 frames"
+    settings.result_subject = "subject: 1.080 x the template's size; segments furthest from it: head 1.200"
+    settings.result_segment_scales = '{"pelvis": 1.08, "head": 1.2}'
+    log = draw(panels.MOCAPLABEL_PT_results, bpy.context)
+    assert ("label", "Subject: 1.080 x the template's size") in log and ("prop", "show_segment_scales") in log
+    assert ("label", "head") not in log
+    settings.show_segment_scales = True
+    log = draw(panels.MOCAPLABEL_PT_results, bpy.context)
+    assert ("label", "head") in log and ("label", "1.200 x") in log and ("label", "1.080 x") in log
 
 
 def test_template_tools_panel_offers_both_tools(empty_scene):

@@ -174,3 +174,24 @@ def test_label_a_take_with_nothing_to_label_exits_2(tmp_path, frames, message, m
             "--method", method, check=False)
     assert r.returncode == 2 and message in r.stderr and "Traceback" not in r.stderr, r.stderr
     assert not (tmp_path / "out.c3d").exists()
+
+
+def test_label_reports_the_subject_it_measured(tmp_path):
+    """`label` prints the subject's size over the template's and --subject writes every
+    measured distance as JSON."""
+    from mocaplabel import scenarios, synthetic
+
+    take = synthetic.make_take("full", frames=160, rate=60.0, tpose_frames=0, seed=5, scale=1.08)
+    raw = scenarios.make_raw(take.truth, rng=2)
+    write_capture(tmp_path / "take.c3d", raw.as_capture(60.0, rng=3))
+    synthetic.write_markerset_json(str(tmp_path / "template.json"), "full")
+    r = run("label", tmp_path / "take.c3d", "-o", tmp_path / "labeled.c3d", "--template", tmp_path / "template.json",
+            "--subject", tmp_path / "subject.json")
+    scale = float(re.search(r"subject: ([\d.]+) x the template's size", r.stdout).group(1))
+    assert scale == pytest.approx(1.08, abs=0.01)
+    data = json.loads((tmp_path / "subject.json").read_text())
+    assert data["scale"] == pytest.approx(scale, abs=1e-3)
+    assert set(data["segment_scales"]) >= {"pelvis", "thigh_r", "head"}
+    rigid = [d for d in data["distances"] if d["rigid"]]
+    assert rigid and all(d["measured"] == pytest.approx(1.08 * d["template"], rel=0.01) for d in rigid)
+    assert not list(tmp_path.glob(".*.part"))  # written atomically: no temporary left

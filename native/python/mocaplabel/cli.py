@@ -19,10 +19,11 @@ import numpy as np
 
 from . import _core
 from .assemble import labeled_capture
-from .io import FORMATS, describe, read_capture, write_capture
+from .io import FORMATS, describe, read_capture, write_capture, write_json
 from .labeling import DEFAULT_METHOD, METHODS, label_points
 from .markerset import load_markerset
 from .progress_bar import ProgressBar
+from .subject import measure_subject
 from .template import model_from_capture, model_from_markerset_file
 
 EXIT_BAD_INPUT = 2
@@ -90,6 +91,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--z-up", action="store_true", help="turn Y-up input and template Z-up first")
     p.add_argument("--rate", type=float, help="rate in Hz for inputs that do not store it (PC2)")
     p.add_argument("--score", metavar="KEY.json", help="answer key from 'strip': print the labeling's accuracy")
+    p.add_argument("--subject", metavar="FILE.json",
+                   help="write the subject's marker distances as the labeled take measures them, beside the "
+                        "template's (docs/formats.md)")
     p.set_defaults(run=run_label)
 
     p = sub.add_parser("strip", help="write a stripped, shuffled, fragmented copy of a labeled capture and its key")
@@ -169,6 +173,10 @@ def run_label(args) -> int:
     share = labeled / points if points else float("nan")
     print(f"labeled {capture.frames} frames, {model.marker_set.marker_count} markers: {100 * share:.1f} % of "
           f"{points} points labeled in {seconds:.1f} s -> {args.output}")
+    subject = measure_subject(model, capture.points, labeling.labels)
+    print(subject.summary())
+    if args.subject:
+        write_json(args.subject, subject.as_dict())
     if args.score:
         score = score_against_key(capture, model, np.asarray(labeling.labels), args.score)
         print(f"accuracy: {100 * score.marker_accuracy:.2f} % of marker samples labeled right "
@@ -209,8 +217,7 @@ def run_strip(args) -> int:
     key = {"source": args.input, "frames": capture.frames, "first_frame": capture.first_frame,
            "markers": names, "columns": columns}
     write_capture(args.output, stripped)
-    with open(args.key, "w", encoding="utf-8") as f:
-        json.dump(key, f, indent=1)
+    write_json(args.key, key)
     print(f"{args.input} -> {args.output}: {len(columns)} fragments of {len(names)} markers over "
           f"{capture.frames} frames; key -> {args.key}")
     return 0

@@ -8,6 +8,7 @@ half-written file behind.
 
 from __future__ import annotations
 
+import json
 import os
 import tempfile
 
@@ -105,21 +106,27 @@ def write_capture(path: str, capture: Capture, units: str | None = None) -> None
     descriptions = capture.meta.get("descriptions") or []
     if len(descriptions) != capture.columns:
         descriptions = []
+    write_atomically(path, lambda temporary: writer(
+        temporary,
+        capture.points,
+        list(capture.labels),
+        float(capture.rate),
+        first_frame=int(capture.first_frame),
+        residuals=capture.residuals,
+        up_axis=capture.up_axis,
+        units=units,
+        descriptions=list(descriptions),
+    ))
+
+
+def write_atomically(path: str, write) -> None:
+    """Calls write(temporary) on a temporary file beside `path`, then renames it over `path`:
+    readers see the old file or the whole new one, and a failed write leaves nothing behind."""
     folder = os.path.dirname(os.path.abspath(path))
     fd, temporary = tempfile.mkstemp(dir=folder, prefix="." + os.path.basename(path) + ".", suffix=".part")
     os.close(fd)
     try:
-        writer(
-            temporary,
-            capture.points,
-            list(capture.labels),
-            float(capture.rate),
-            first_frame=int(capture.first_frame),
-            residuals=capture.residuals,
-            up_axis=capture.up_axis,
-            units=units,
-            descriptions=list(descriptions),
-        )
+        write(temporary)
         _keep_umask_permissions(temporary)
         os.replace(temporary, path)
     except BaseException:
@@ -128,6 +135,17 @@ def write_capture(path: str, capture: Capture, units: str | None = None) -> None
         except FileNotFoundError:
             pass
         raise
+
+
+def write_json(path: str, data) -> None:
+    """Writes `data` as indented JSON, atomically."""
+
+    def write(temporary):
+        with open(temporary, "w", encoding="utf-8") as f:
+            json.dump(data, f, indent=1)
+            f.write("\n")
+
+    write_atomically(os.fspath(path), write)
 
 
 def _keep_umask_permissions(path: str) -> None:
