@@ -128,8 +128,7 @@ TAKES = [
 MARKERSET = "full_body_41.markerset.json"
 ARM_SEGMENTS = ["humerus_l", "radius_l"]
 LOWER_LIMB = ["tibia_l", "foot_l"]  # "arm" for the lower-body sets: the left shank and foot
-SCENARIOS = ["clean", "gaps1", "gaps2", "gaps5", "gaps10", "gaps20", "cuts150", "cuts20", "occlusion", "ghosts",
-             "noise", "rot", "halfrate", "midstart", "arm", "lost", "swaps", "all"]
+SCENARIOS = scenarios.SCENARIOS
 SOM_SCENARIOS = ["clean", "gaps5", "cuts150", "ghosts", "noise", "midstart", "arm", "all"]
 TEMPLATES = ["own", "static", "other static", "other take"]
 SOM_TEMPLATES = ["own", "static"]
@@ -171,12 +170,6 @@ C3D_TAKES = [
     C3dTake("eb015_gait", "sample01_Eb015pr.c3d", "eb015_clusters_26.markerset.json", None, LOWER_LIMB, "labels",
             None),
 ]
-ARM_SECONDS = 2.0
-LOST_SECONDS = 0.5
-GAP_SHARES = {"gaps1": 0.01, "gaps2": 0.02, "gaps5": 0.05, "gaps10": 0.10, "gaps20": 0.20}
-CUT_MEANS = {"cuts150": 150.0, "cuts20": 20.0}
-OCCLUDED_SHARE = 0.03  # half by segment groups, half by nearest-marker groups
-NEAR_GHOSTS, FAR_GHOSTS = 2.5, 0.5  # per frame: drifting tracks beside the body, fixed reflections far off
 SEED = 2026
 SYNTHETIC = "synthetic 5 min 120Hz"
 MARKDOWN = False  # --markdown: rows as a markdown table, notes after it
@@ -234,60 +227,9 @@ def seed_of(scenario, draw):
     return np.random.default_rng([SEED, zlib.crc32(scenario.encode()), draw])
 
 
-def ghosts_of(truth, up_axis, rng):
-    """The ghosts of scenario "ghosts": drifting tracks beside the body and fixed reflections far off."""
-    near = scenarios.drifting_ghosts(truth, NEAR_GHOSTS, rng)
-    far = scenarios.static_reflections(truth, FAR_GHOSTS, rng, up_axis=up_axis)
-    return np.concatenate([near, far], axis=1)
-
-
-@dataclasses.dataclass
-class Draw:
-    """One draw of a scenario: ``whole`` the truth after the scenario's changes of frames and
-    pose (half rate, start, turn) but before anything is hidden or moved (som*'s start), the raw
-    take, ``present`` its occupied slots and ``window`` (markers, first frame back) of "arm"/"lost"."""
-
-    whole: np.ndarray
-    perturbed: np.ndarray
-    raw: scenarios.RawTake
-    present: np.ndarray
-    window: tuple | None
-
-
 def make_draw(name, take, rng):
-    """The raw take of one draw of scenario ``name``."""
-    truth, rate, up = take.truth, take.rate, take.up_axis
-    if name == "halfrate":
-        truth, rate = scenarios.every_other_frame(truth), rate / 2.0
-    elif name == "midstart":
-        truth = scenarios.start_mid_motion(truth, rng)
-    elif name in ("rot", "all"):
-        truth = scenarios.rotate_about_up(truth, float(rng.uniform(0.0, 360.0)), up)
-    whole, perturbed, ghosts, window = truth, truth, None, None
-    if name in GAP_SHARES or name == "all":
-        perturbed = scenarios.random_gaps(perturbed, GAP_SHARES.get(name, 0.05), 1, 10, rng=rng)
-    if name == "occlusion":
-        groups = [scenarios.segment_markers(take.markerset, [s]) for s in take.markerset.segment_names]
-        perturbed = scenarios.occlusions(perturbed, OCCLUDED_SHARE / 2, 10, 60, groups=[g for g in groups if g],
-                                         rng=rng)
-        perturbed = scenarios.occlusions(perturbed, OCCLUDED_SHARE / 2, 10, 60, rng=rng)
-    if name in ("noise", "all"):
-        perturbed = scenarios.add_noise(perturbed, 0.002, rng)
-    if name in ("ghosts", "all"):
-        ghosts = ghosts_of(perturbed, up, rng)
-    if name in ("arm", "lost"):
-        n = int(round((ARM_SECONDS if name == "arm" else LOST_SECONDS) * rate))
-        start = max(0, (truth.shape[0] - n) // 3)
-        gone = (scenarios.segment_markers(take.markerset, take.arm_segments) if name == "arm"
-                else list(range(truth.shape[1])))
-        perturbed = scenarios.remove_markers(perturbed, gone, start, n)
-        window = (gone, start + n)
-    raw = scenarios.make_raw(perturbed, rng, ghosts=ghosts)
-    if name in CUT_MEANS or name == "all":
-        raw = scenarios.cut_runs(raw, CUT_MEANS.get(name, 150.0), rng)
-    if name == "swaps":
-        raw = scenarios.swap_fragments(raw, max(3, round(truth.shape[0] / rate)), rng)
-    return Draw(whole, perturbed, raw, np.isfinite(raw.points).all(axis=2), window)
+    """The raw take of one draw of scenario ``name`` (mocaplabel.scenarios.scenario_draw)."""
+    return scenarios.scenario_draw(name, take.truth, take.rate, take.up_axis, take.markerset, take.arm_segments, rng)
 
 
 def first_frame_model(markerset, draw, template):

@@ -374,3 +374,31 @@ def test_half_rate_and_mid_motion_start(take):
     assert len(starts) > 10
     np.testing.assert_array_equal(scenarios.start_mid_motion(take.truth, rng=3),
                                   scenarios.start_mid_motion(take.truth, rng=3))
+
+
+@pytest.mark.parametrize("name", scenarios.SCENARIOS)
+def test_every_scenario_draws_a_raw_take_its_seed_repeats(name):
+    take = synthetic.make_take("full", frames=240, rate=60.0, seed=1)
+    arm = ["upperarm_l", "forearm_l"]
+    a = scenarios.scenario_draw(name, take.truth, 60.0, "Z", take.markerset, arm, rng=5)
+    b = scenarios.scenario_draw(name, take.truth, 60.0, "Z", take.markerset, arm, rng=5)
+    np.testing.assert_array_equal(a.raw.points, b.raw.points)
+    np.testing.assert_array_equal(a.raw.truth_labels, b.raw.truth_labels)
+    frames = 120 if name == "halfrate" else a.whole.shape[0]
+    assert a.raw.points.shape[0] == frames and a.present.shape == a.raw.points.shape[:2]
+    seen = a.raw.truth_labels >= 0
+    assert seen.any() and np.array_equal(a.present, np.isfinite(a.raw.points).all(axis=2))
+    assert (a.raw.truth_labels[~a.present] == -1).all()
+    ghosts = a.present & ~seen
+    assert ghosts.any() == (name in ("ghosts", "all"))
+    assert (a.window is not None) == (name in ("arm", "lost"))
+    if name == "arm":
+        gone, back = a.window
+        hidden = np.isin(a.raw.truth_labels[back - 120:back], gone)
+        assert not hidden.any() and np.isin(a.raw.truth_labels[back:], gone).any()
+
+
+def test_an_unknown_scenario_is_named():
+    take = synthetic.make_take("full", frames=30, seed=0)
+    with pytest.raises(ValueError, match="unknown scenario 'gaps3'"):
+        scenarios.scenario_draw("gaps3", take.truth, 60.0, "Z", take.markerset, [], rng=0)

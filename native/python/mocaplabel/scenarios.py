@@ -582,3 +582,75 @@ def cut_runs(raw: RawTake, mean_length: float = 150.0, rng=None) -> RawTake:
     fragment_truth = np.empty(pieces, dtype=np.int32)
     fragment_truth[new_id] = piece_truth
     return RawTake(raw.points, fragments, raw.truth_labels, fragment_truth)
+
+
+# ---- The scenario families of bench/accuracy.py and the stage tests, defined once. ----
+
+SCENARIOS = ["clean", "gaps1", "gaps2", "gaps5", "gaps10", "gaps20", "cuts150", "cuts20", "occlusion", "ghosts",
+             "noise", "rot", "halfrate", "midstart", "arm", "lost", "swaps", "all"]
+GAP_SHARES = {"gaps1": 0.01, "gaps2": 0.02, "gaps5": 0.05, "gaps10": 0.10, "gaps20": 0.20}
+CUT_MEANS = {"cuts150": 150.0, "cuts20": 20.0}
+OCCLUDED_SHARE = 0.03  # half by segment groups, half by nearest-marker groups
+NEAR_GHOSTS, FAR_GHOSTS = 2.5, 0.5  # per frame: drifting tracks beside the body, fixed reflections far off
+ARM_SECONDS = 2.0  # "arm": the arm's segments gone this long
+LOST_SECONDS = 0.5  # "lost": every marker gone this long
+
+
+def scenario_ghosts(truth, up_axis: str = "Z", rng=None) -> np.ndarray:
+    """The ghosts of scenario "ghosts": drifting tracks beside the body and fixed reflections far off."""
+    rng = _generator(rng)
+    near = drifting_ghosts(truth, NEAR_GHOSTS, rng)
+    far = static_reflections(truth, FAR_GHOSTS, rng, up_axis=up_axis)
+    return np.concatenate([near, far], axis=1)
+
+
+@dataclass
+class ScenarioDraw:
+    """One draw of a scenario: ``whole`` the truth after the scenario's changes of frames and
+    pose (half rate, start, turn) but before anything is hidden or moved, ``perturbed`` after,
+    the raw take, ``present`` its occupied slots and ``window`` (markers, first frame back) of
+    "arm"/"lost" (else None)."""
+
+    whole: np.ndarray
+    perturbed: np.ndarray
+    raw: RawTake
+    present: np.ndarray
+    window: tuple | None
+
+
+def scenario_draw(name: str, truth, rate: float, up_axis: str, markerset: MarkerSet, arm_segments,
+                  rng=None) -> ScenarioDraw:
+    """The raw take of one draw of scenario ``name`` (SCENARIOS; bench/accuracy.py says what
+    each does) of a labeled truth; ``arm_segments`` are the segments "arm" hides."""
+    if name not in SCENARIOS:
+        raise ValueError(f"unknown scenario '{name}' (known: {', '.join(SCENARIOS)})")
+    rng = _generator(rng)
+    if name == "halfrate":
+        truth, rate = every_other_frame(truth), rate / 2.0
+    elif name == "midstart":
+        truth = start_mid_motion(truth, rng)
+    elif name in ("rot", "all"):
+        truth = rotate_about_up(truth, float(rng.uniform(0.0, 360.0)), up_axis)
+    whole, perturbed, ghosts, window = truth, truth, None, None
+    if name in GAP_SHARES or name == "all":
+        perturbed = random_gaps(perturbed, GAP_SHARES.get(name, 0.05), 1, 10, rng=rng)
+    if name == "occlusion":
+        groups = [segment_markers(markerset, [s]) for s in markerset.segment_names]
+        perturbed = occlusions(perturbed, OCCLUDED_SHARE / 2, 10, 60, groups=[g for g in groups if g], rng=rng)
+        perturbed = occlusions(perturbed, OCCLUDED_SHARE / 2, 10, 60, rng=rng)
+    if name in ("noise", "all"):
+        perturbed = add_noise(perturbed, 0.002, rng)
+    if name in ("ghosts", "all"):
+        ghosts = scenario_ghosts(perturbed, up_axis, rng)
+    if name in ("arm", "lost"):
+        n = int(round((ARM_SECONDS if name == "arm" else LOST_SECONDS) * rate))
+        start = max(0, (truth.shape[0] - n) // 3)
+        gone = segment_markers(markerset, arm_segments) if name == "arm" else list(range(truth.shape[1]))
+        perturbed = remove_markers(perturbed, gone, start, n)
+        window = (gone, start + n)
+    raw = make_raw(perturbed, rng, ghosts=ghosts)
+    if name in CUT_MEANS or name == "all":
+        raw = cut_runs(raw, CUT_MEANS.get(name, 150.0), rng)
+    if name == "swaps":
+        raw = swap_fragments(raw, max(3, round(truth.shape[0] / rate)), rng)
+    return ScenarioDraw(whole, perturbed, raw, np.isfinite(raw.points).all(axis=2), window)
