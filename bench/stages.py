@@ -25,7 +25,7 @@ import accuracy
 import results_file
 
 # The switches of RobustParams that turn stages off (docs/labeling.md, the pipeline's table).
-SWITCHES = ["backward_pass", "refine_geometry", "rigid_fragments", "symmetry_check", "handedness_check",
+SWITCHES = ["backward_pass", "refine_geometry", "rigid_fragments", "handedness_check",
             "neighbour_check", "mirror_check", "shape_merge", "chain_check", "pair_check", "shift_check",
             "fragment_vote", "witness_check", "cut_swaps"]
 CHANGED = 0.0005  # a cell changed: more than 0.05 points of markers right or of ghosts labeled

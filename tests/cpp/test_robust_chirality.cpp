@@ -87,8 +87,6 @@ TEST(RobustChirality, MirroredSymmetricPelvisIsUndoneWhereDistancesCannot) {
   const AnotherSubject x(6);
   std::vector<std::int32_t> labels = x.right_labels();
   exchange(labels, 0, 1);  // p1 <-> p2
-  std::vector<std::int32_t> by_shape = labels;
-  EXPECT_EQ(exchange_mirrored_labels(x.body, x.take, by_shape.data()), 0);  // the shape is symmetric
   EXPECT_EQ(exchange_by_chirality(x.body, x.take, labels.data()), 1);
   EXPECT_EQ(labels, x.right_labels());
 }
@@ -100,19 +98,6 @@ TEST(RobustChirality, TwoMarkerLimbAndThreeMarkerSegmentsAreUndone) {
     exchange(labels, a, b);
     EXPECT_EQ(exchange_by_chirality(x.body, x.take, labels.data()), 1) << a << "<->" << b;
     EXPECT_EQ(labels, x.right_labels()) << a << "<->" << b;
-  }
-}
-
-// Three markers of a segment labeled round (a rotation no exchange of two
-// undoes): the shape check tries the two rotations of every triple too, on
-// the torso's and the left thigh's own three, either way round.
-TEST(RobustSwapCheck, ThreeLabelsRotatedAreUndone) {
-  const AnotherSubject x(10);
-  for (const auto& [a, b, c] : std::vector<std::tuple<int, int, int>>{{3, 4, 5}, {5, 4, 3}, {9, 10, 11}}) {
-    std::vector<std::int32_t> labels = x.right_labels();
-    for (auto& l : labels) l = l == a ? b : (l == b ? c : (l == c ? a : l));
-    EXPECT_EQ(exchange_mirrored_labels(x.body, x.take, labels.data()), 1) << a << "->" << b << "->" << c;
-    EXPECT_EQ(labels, x.right_labels()) << a << "->" << b << "->" << c;
   }
 }
 

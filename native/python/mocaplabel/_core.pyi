@@ -113,7 +113,6 @@ class RobustParams:
     backward_pass: bool  # default True
     refine_geometry: bool  # default True
     rigid_fragments: bool  # default True
-    symmetry_check: bool  # default True
     handedness_check: bool  # default True
     neighbour_check: bool  # default True
     mirror_check: bool  # default True

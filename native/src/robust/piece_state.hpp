@@ -32,7 +32,7 @@ struct PieceState {
         confidence(confidence_),
         positions(positions_),
         body(templ_),
-        scaled(templ_),
+        calibrated(templ_),
         progress(progress_),
         done(done_) {}
 
@@ -50,9 +50,14 @@ struct PieceState {
 
   Start start;
   BodyModel body;  // the subject: the template at its size, then measured on the take
-  // The template at the subject's size, never measured: the stretch checks'
-  // lengths must not come from labels they may find exchanged.
-  BodyModel scaled;
+  // What exchanges are judged by once the take is measured (measure_subject):
+  // the template at the subject's size with every distance between two
+  // markers of one segment as the take measured it, where it held rigid over
+  // the take (another subject wears the markers at other distances), the
+  // template's elsewhere. Never the measured joint spreads: a check that
+  // finds labels exchanged must not judge by what those labels measured
+  // across a joint.
+  BodyModel calibrated;
   // The second sweep's labels, merged into `labels` by the merge stages.
   std::vector<std::int32_t> labels2;
   std::vector<float> confidence2;

@@ -74,7 +74,7 @@ void find_start(PieceState& s) {
   ++s.done;
   if (!s.found()) return;  // no frame with three points: nothing to label
   s.body.scale_shapes(s.start.init.scale);
-  s.scaled = s.body;
+  s.calibrated = s.body;
   write_start(s.start, s.take, s.init_gate(), s.labels, s.confidence);
 }
 
@@ -83,7 +83,6 @@ void first_sweep(PieceState& s) {
   sweep(tracker, s.start.frame, s.take.frames - 1, 0, SweepOutput{s.labels, s.confidence, s.positions}, s);
 }
 
-void mirrored_labels(PieceState& s) { exchange_mirrored_labels(s.body, s.take, s.labels); }
 void handedness(PieceState& s) { exchange_by_handedness(s.body, s.take, s.labels); }
 void neighbours(PieceState& s) {
   exchange_by_neighbours(s.body, s.take, s.labels, s.tolerance(), s.params.length_slack);
@@ -99,7 +98,20 @@ void rigid_fragments_first(PieceState& s) {
 }
 
 void measure_subject(PieceState& s) {
-  if (s.two_sweeps()) measure_subject_geometry(s.body, s.take, s.labels, s.confidence, kGeometryConfidence);
+  if (!s.two_sweeps()) return;
+  const auto own_spread = measure_subject_geometry(s.body, s.take, s.labels, s.confidence, kGeometryConfidence);
+  // A distance that strayed by more than the tolerance did not join two
+  // markers of one rigid segment as labeled: a ghost or a neighbour's point
+  // held a label. The template's length stays for it.
+  for (size_t i = 0; i < s.body.fit_sets().size(); ++i) {
+    if (own_spread[i].size() == 0) continue;
+    const FitSet& measured = s.body.fit_sets()[i];
+    Eigen::MatrixXd lengths = s.calibrated.fit_sets()[i].lengths;
+    for (Eigen::Index a = 0; a < measured.own; ++a)
+      for (Eigen::Index b = a + 1; b < measured.own; ++b)
+        if (own_spread[i](a, b) <= s.tolerance()) lengths(a, b) = lengths(b, a) = measured.lengths(a, b);
+    s.calibrated.set_geometry(i, s.calibrated.fit_sets()[i].shape, lengths);
+  }
 }
 
 void second_sweep(PieceState& s) {
@@ -139,19 +151,19 @@ void merge(PieceState& s) {
 
 void mirrored_frames(PieceState& s) { exchange_mirrored_frames(s.body, s.take, s.labels); }
 void chain(PieceState& s) {
-  exchange_chain_stretches(s.scaled, s.take, s.fragments, s.labels, s.tolerance(), s.params.length_slack);
+  exchange_chain_stretches(s.calibrated, s.take, s.fragments, s.labels, s.tolerance(), s.params.length_slack);
 }
 void pairs(PieceState& s) {
-  exchange_set_stretches(s.scaled, s.take, s.fragments, s.labels, s.tolerance(), s.params.length_slack, &s.body);
+  exchange_set_stretches(s.calibrated, s.take, s.fragments, s.labels, s.tolerance(), s.params.length_slack, &s.body);
 }
 void shifts(PieceState& s) {
-  undo_label_shifts(s.scaled, s.take, s.fragments, s.labels, s.confidence, s.tolerance(), s.params.length_slack);
+  undo_label_shifts(s.calibrated, s.take, s.fragments, s.labels, s.confidence, s.tolerance(), s.params.length_slack);
 }
 // Once more on the final labels: a marker whose label sat on another
 // marker's point over the take (the bicep's point labeled elbow, the
 // elbow's own point free) takes the free fragment that keeps its distances.
 void rigid_fragments_last(PieceState& s) {
-  if (s.params.backward_pass) adopt_fragments(s, s.scaled);
+  if (s.params.backward_pass) adopt_fragments(s, s.calibrated);
 }
 
 struct PieceStage {
@@ -163,7 +175,6 @@ struct PieceStage {
 const PieceStage kPieceStages[] = {
     {"start", nullptr, find_start},
     {"first_sweep", nullptr, first_sweep},
-    {"symmetry_check", &RobustParams::symmetry_check, mirrored_labels},
     {"handedness_check", &RobustParams::handedness_check, handedness},
     {"neighbour_check", &RobustParams::neighbour_check, neighbours},
     {"chirality_check", &RobustParams::mirror_check, chirality},

@@ -38,8 +38,6 @@ const std::vector<ParamInfo<RobustParams>>& robust_param_table() {
       {"rigid_fragments", &P::rigid_fragments, 0, 0, false, false,
        "give a marker left unlabeled, or whose labels break its distances, the free fragment that keeps them "
        "(needs fragments)"},
-      {"symmetry_check", &P::symmetry_check, 0, 0, false, false,
-       "after the first sweep, undo exchanges of two markers of a segment its shape tells apart, over the take"},
       {"handedness_check", &P::handedness_check, 0, 0, false, false,
        "after the first sweep, undo exchanges that flip a segment's tetrahedra (with its parent's marker)"},
       {"neighbour_check", &P::neighbour_check, 0, 0, false, false,

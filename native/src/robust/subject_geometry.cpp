@@ -29,8 +29,9 @@ double median(std::vector<double>& v) {
 
 }  // namespace
 
-void measure_subject_geometry(BodyModel& body, const PointFrames& take, const std::int32_t* labels,
-                              const float* confidence, float min_confidence) {
+std::vector<Eigen::MatrixXd> measure_subject_geometry(BodyModel& body, const PointFrames& take,
+                                                      const std::int32_t* labels, const float* confidence,
+                                                      float min_confidence) {
   const int n_markers = body.marker_count();
   const Index stride = std::max<Index>(1, take.frames / kMaxFrames);
   const auto& sets = body.fit_sets();
@@ -52,11 +53,13 @@ void measure_subject_geometry(BodyModel& body, const PointFrames& take, const st
       samples[i].push_back(std::move(x));
     }
   }
+  std::vector<Eigen::MatrixXd> own_spread(sets.size());
   for (size_t i = 0; i < sets.size(); ++i) {
     const auto& frames = samples[i];
     if (frames.size() < kMinSamples) continue;
     const Eigen::Index n = static_cast<Eigen::Index>(sets[i].markers.size());
     Eigen::MatrixXd lengths = Eigen::MatrixXd::Zero(n, n), spread = lengths;
+    own_spread[i] = lengths;
     std::vector<double> d(frames.size()), off(frames.size());
     for (Eigen::Index a = 0; a < n; ++a)
       for (Eigen::Index b = a + 1; b < n; ++b) {
@@ -65,9 +68,9 @@ void measure_subject_geometry(BodyModel& body, const PointFrames& take, const st
         // Across the joint: how far the distance strays from its length,
         // three quarters of the samples (the rest: the joint at its
         // extremes, or a stray label the first sweep was sure of).
-        if (a < sets[i].own && b < sets[i].own) continue;
         for (size_t k = 0; k < frames.size(); ++k) off[k] = std::abs(d[k] - lengths(a, b));
-        spread(a, b) = spread(b, a) = percentile(off, kSpreadShare);
+        Eigen::MatrixXd& into = a < sets[i].own && b < sets[i].own ? own_spread[i] : spread;
+        into(a, b) = into(b, a) = percentile(off, kSpreadShare);
       }
     size_t best = 0;
     double best_err = std::numeric_limits<double>::infinity();
@@ -82,6 +85,7 @@ void measure_subject_geometry(BodyModel& body, const PointFrames& take, const st
     }
     body.set_geometry(i, frames[best], lengths, spread);
   }
+  return own_spread;
 }
 
 }  // namespace mocaplabel::robust

@@ -6,6 +6,9 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "mocaplabel/core/point_frames.hpp"
 #include "robust/body_model.hpp"
@@ -14,7 +17,12 @@ namespace mocaplabel::robust {
 
 // Updates body's fit sets that have enough confident frames (others keep
 // their shape). Examines at most about 2000 frames spread over the take.
-void measure_subject_geometry(BodyModel& body, const PointFrames& take, const std::int32_t* labels,
-                              const float* confidence, float min_confidence);
+// Returns per fit set how far each distance between two of the segment's own
+// markers strayed from its measured length (the spread, as across joints),
+// empty for a set not measured: a rigid pair strays by soft tissue and
+// noise, a label that sat on a ghost or on a neighbour's point by more.
+std::vector<Eigen::MatrixXd> measure_subject_geometry(BodyModel& body, const PointFrames& take,
+                                                      const std::int32_t* labels, const float* confidence,
+                                                      float min_confidence);
 
 }  // namespace mocaplabel::robust

@@ -1,7 +1,7 @@
-// Take-level check for exchanged labels: two markers of a segment labeled
-// the wrong way round fit the segment's reference shape worse than the
-// exchanged pair (unless the shape is symmetric), frame after frame. When
-// most sampled frames say so, the two labels are exchanged over the take.
+// Take-level checks for two markers of a segment labeled the wrong way
+// round over the take: by handedness (a build-invariant sign) and by the
+// distances to the markers around them. When most sampled frames say so, the
+// two labels are exchanged over the take.
 #pragma once
 
 #include <cstdint>
@@ -11,15 +11,13 @@
 
 namespace mocaplabel::robust {
 
-// labels: (frames x points), updated in place. Returns how many pairs were exchanged.
-int exchange_mirrored_labels(const BodyModel& body, const PointFrames& take, std::int32_t* labels);
-
 // Handedness: three markers of a segment and its parent's marker span a
 // tetrahedron whose orientation (sign of its volume) no rigid motion
 // changes and any exchange of two of them flips, whatever the subject's size
 // or build. When most frames show the template's sign flipped (and the
 // template's tetrahedron is far from flat), the exchange that fits the
 // shape best is undone.
+// labels: (frames x points), updated in place. Both return how many pairs were exchanged.
 int exchange_by_handedness(const BodyModel& body, const PointFrames& take, std::int32_t* labels);
 
 // The same over every reference distance, across joints too: two markers of

@@ -23,7 +23,6 @@ struct RobustParams {
   bool backward_pass = true;
   bool refine_geometry = true;
   bool rigid_fragments = true;
-  bool symmetry_check = true;
   bool handedness_check = true;
   bool neighbour_check = true;
   bool mirror_check = true;
