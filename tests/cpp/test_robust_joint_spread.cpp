@@ -75,5 +75,41 @@ TEST(RobustJointSpread, MeasuredAcrossTheHipOnly) {
   EXPECT_TRUE(saw_joint);
 }
 
+// The in-segment spread measure_subject_geometry returns tells a rigid pair
+// from a label that sat on a drifting point (a ghost beside the marker): the
+// calibrated body keeps the template's length for that pair only.
+TEST(RobustJointSpread, AnInSegmentLabelOnADriftingPointStrays) {
+  const SkeletonModel model = figure();
+  BodyModel body(model);
+  const Index frames = 80, points = model.marker_count();
+  const Eigen::MatrixX3d rest = model.rest();
+  std::vector<float> xyz(static_cast<size_t>(frames * points * 3));
+  std::vector<std::int32_t> labels(static_cast<size_t>(frames * points));
+  std::vector<float> conf(labels.size(), 1.0f);
+  // Marker 13 (tr2) wanders up to 6 cm off its place and back, towards and
+  // away from tr1: its label is on a point that does not move with the thigh.
+  const Eigen::Vector3d away = (rest.row(13) - rest.row(12)).normalized().transpose();
+  for (Index f = 0; f < frames; ++f)
+    for (Index m = 0; m < points; ++m) {
+      Eigen::Vector3d x = rest.row(m).transpose();
+      if (m == 13) x += 0.06 * std::sin(0.2 * static_cast<double>(f)) * away;
+      for (int k = 0; k < 3; ++k) xyz[static_cast<size_t>((f * points + m) * 3 + k)] = static_cast<float>(x[k]);
+      labels[static_cast<size_t>(f * points + m)] = static_cast<std::int32_t>(m);
+    }
+  const auto own_spread =
+      measure_subject_geometry(body, PointFrames{xyz.data(), frames, points}, labels.data(), conf.data(), 0.5f);
+  ASSERT_EQ(own_spread.size(), body.fit_sets().size());
+  size_t thigh = body.fit_sets().size();
+  for (size_t i = 0; i < body.fit_sets().size(); ++i)
+    if (body.fit_sets()[i].markers.front() == 12) thigh = i;
+  ASSERT_LT(thigh, body.fit_sets().size());
+  const Eigen::MatrixXd& spread = own_spread[thigh];
+  ASSERT_EQ(spread.rows(), 4);  // the thigh's fit set: tr1..tr3 and the hip's pelvis marker
+  EXPECT_LT(spread(0, 2), 1e-6);  // tr1-tr3: rigid
+  EXPECT_GT(spread(0, 1), 0.03);  // tr1-tr2: the drifting label
+  EXPECT_GT(spread(1, 2), 0.0);
+  EXPECT_EQ(spread(0, 3), 0.0);  // across the joint: not an in-segment distance
+}
+
 }  // namespace
 }  // namespace mocaplabel::robust
