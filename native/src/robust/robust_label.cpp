@@ -59,10 +59,10 @@ void sweep(Tracker& tracker, Index from, Index to_fwd, Index to_bwd, const Sweep
   }
 }
 
-RigidFragmentOptions rigid_options(const RobustParams& params, const BodyModel& body) {
+RigidFragmentOptions rigid_options(const PieceState& s) {
   RigidFragmentOptions rigid;
-  rigid.tolerance = params.length_tolerance * body.height();
-  rigid.min_frames = std::max<Index>(kRigidMinFrames, 2 * params.confirm_frames);
+  rigid.tolerance = s.tolerance();
+  rigid.min_frames = std::max<Index>(kRigidMinFrames, 2 * s.params.confirm_frames);
   rigid.confidence = kRigidConfidence;
   return rigid;
 }
@@ -90,8 +90,7 @@ void neighbours(PieceState& s) {
 void chirality(PieceState& s) { exchange_by_chirality(s.body, s.take, s.labels); }
 
 void adopt_fragments(PieceState& s, const BodyModel& body) {
-  if (s.fragments)
-    adopt_rigid_fragments(body, s.take, s.fragments, rigid_options(s.params, s.body), s.labels, s.confidence);
+  if (s.fragments) adopt_rigid_fragments(body, s.take, s.fragments, rigid_options(s), s.labels, s.confidence);
 }
 void rigid_fragments_first(PieceState& s) {
   if (s.two_sweeps()) adopt_fragments(s, s.body);
