@@ -23,6 +23,7 @@ def test_a_larger_subject_measures_larger_than_the_template():
     assert measure.scale == pytest.approx(1.12, rel=1e-3)
     scales = measure.segment_scales()
     assert scales and all(s == pytest.approx(1.12, rel=1e-3) for s in scales.values())
+    assert measure.summary() == "subject: 1.120 x the template's size; every segment within 2 % of it"
     rigid = [d for d in measure.distances if d.rigid]
     assert rigid and all(d.spread < 1e-4 and d.frames == 200 for d in rigid)
     # the distances to a parent marker on another segment cross a joint: they vary with the pose

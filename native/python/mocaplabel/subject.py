@@ -21,6 +21,9 @@ import numpy as np
 
 # Fewest frames labeling both markers for a distance to be measured.
 MIN_FRAMES = 10
+# A segment is reported as differing from the subject's size beyond this share (soft tissue and
+# marker placement vary by about that much between sessions of one subject).
+SEGMENT_DIFFERS = 0.02
 # Share of the frames a distance's spread covers: the rest are the joint at its extremes (across
 # a joint) or a stray label.
 SPREAD_SHARE = 0.75
@@ -72,11 +75,12 @@ class SubjectMeasure:
         if not math.isfinite(self.scale):
             return "subject: not measured (no segment has two markers labeled together long enough)"
         scale = self.scale
-        furthest = sorted(self.segment_scales().items(), key=lambda item: -abs(math.log(item[1] / scale)))
+        off = {n: s for n, s in self.segment_scales().items() if abs(math.log(s / scale)) > SEGMENT_DIFFERS}
+        furthest = sorted(off.items(), key=lambda item: -abs(math.log(item[1] / scale)))[:segments]
         text = f"subject: {scale:.3f} x the template's size"
-        if furthest[:segments]:
-            text += "; segments furthest from it: " + ", ".join(f"{n} {s:.3f}" for n, s in furthest[:segments])
-        return text
+        if furthest:
+            return text + "; segments furthest from it: " + ", ".join(f"{n} {s:.3f}" for n, s in furthest)
+        return text + f"; every segment within {100 * SEGMENT_DIFFERS:g} % of it"
 
     def as_dict(self) -> dict:
         """The measure as plain JSON-ready data (NaN written as null)."""
