@@ -82,14 +82,22 @@ class Blender:
         return Blender(**json.loads(text))
 
 
+# Starting Debian's Blender in the background takes a few seconds; far longer means it hangs.
+PROBE_SECONDS = 120
+
+
 def debian_blender() -> Blender | None:
     """Debian's `blender` (3.4 on Debian 12, 4.x on 13), running the system Python."""
     path = shutil.which("blender")
     if not path:
         return None
-    done = subprocess.run([path, "-b", "--factory-startup", "--python-expr",
-                           "import sys; print('PYTHON=%d.%d' % sys.version_info[:2])"],
-                          capture_output=True, text=True, timeout=120)
+    try:
+        done = subprocess.run([path, "-b", "--factory-startup", "--python-expr",
+                               "import sys; print('PYTHON=%d.%d' % sys.version_info[:2])"],
+                              capture_output=True, text=True, timeout=PROBE_SECONDS)
+    except subprocess.TimeoutExpired:
+        raise SystemExit(f"{path} did not start within {PROBE_SECONDS} s (it starts in seconds on an idle "
+                         f"machine: is this one overloaded?)") from None
     lines = [line for line in done.stdout.splitlines() if line.startswith("PYTHON=")]
     if not lines:
         raise SystemExit(f"{path} does not run: {done.stderr.strip()[-500:]}")
