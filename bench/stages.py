@@ -21,13 +21,12 @@ import os
 import sys
 import time
 
+from mocaplabel import labeling
+
 import accuracy
 import results_file
 
-# The switches of RobustParams that turn stages off (docs/labeling.md, the pipeline's table).
-SWITCHES = ["backward_pass", "refine_geometry", "rigid_fragments", "handedness_check",
-            "neighbour_check", "mirror_check", "shape_merge", "chain_check", "pair_check", "shift_check",
-            "fragment_vote", "witness_check", "cut_swaps"]
+SWITCHES = labeling.stage_switches()  # the switches of RobustParams that turn stages off
 CHANGED = 0.0005  # a cell changed: more than 0.05 points of markers right or of ghosts labeled
 
 

@@ -8,7 +8,6 @@ In background mode timers never fire, so execute() does the whole job at once.
 from __future__ import annotations
 
 import json
-
 import threading
 
 import bpy

@@ -93,8 +93,5 @@ def test_the_stage_labels_more_right_than_the_pipeline_without_it(takes, switch,
 
 
 def test_every_stage_switch_has_a_case():
-    """A new stage switch gets its case here, or the stage goes. The switches are the robust
-    method's bool parameters but the two that change what is reported, not the labels."""
-    reporting = {"keep_positions", "trace_stages"}
-    switches = {row["name"] for row in labeling.make_params("robust").table() if row["type"] == "bool"} - reporting
-    assert {c[0] for c in CASES} == switches
+    """A new stage switch gets its case here, or the stage goes."""
+    assert {c[0] for c in CASES} == set(labeling.stage_switches())

@@ -42,6 +42,17 @@ def make_params(method: str, overrides: dict | None = None):
     return params
 
 
+# The robust method's bool parameters that change what is reported, not the labels.
+_REPORTING_SWITCHES = ("keep_positions", "trace_stages")
+
+
+def stage_switches() -> list[str]:
+    """The robust method's parameters that switch a stage of its pipeline off (docs/labeling.md),
+    in the native table's order: its bool parameters but the reporting ones."""
+    return [row["name"] for row in _core.RobustParams.table()
+            if row["type"] == "bool" and row["name"] not in _REPORTING_SWITCHES]
+
+
 def params_markdown(method: str) -> str:
     """The method's parameters as a markdown table, from the native table (the
     docs carry exactly this; tests/python/test_params.py checks they do)."""

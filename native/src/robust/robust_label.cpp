@@ -99,18 +99,7 @@ void rigid_fragments_first(PieceState& s) {
 void measure_subject(PieceState& s) {
   if (!s.two_sweeps()) return;
   const auto own_spread = measure_subject_geometry(s.body, s.take, s.labels, s.confidence, kGeometryConfidence);
-  // A distance that strayed by more than the tolerance did not join two
-  // markers of one rigid segment as labeled: a ghost or a neighbour's point
-  // held a label. The template's length stays for it.
-  for (size_t i = 0; i < s.body.fit_sets().size(); ++i) {
-    if (own_spread[i].size() == 0) continue;
-    const FitSet& measured = s.body.fit_sets()[i];
-    Eigen::MatrixXd lengths = s.calibrated.fit_sets()[i].lengths;
-    for (Eigen::Index a = 0; a < measured.own; ++a)
-      for (Eigen::Index b = a + 1; b < measured.own; ++b)
-        if (own_spread[i](a, b) <= s.tolerance()) lengths(a, b) = lengths(b, a) = measured.lengths(a, b);
-    s.calibrated.set_geometry(i, s.calibrated.fit_sets()[i].shape, lengths);
-  }
+  calibrate_rigid_lengths(s.calibrated, s.body, own_spread, s.tolerance());
 }
 
 void second_sweep(PieceState& s) {

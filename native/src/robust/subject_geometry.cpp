@@ -88,4 +88,17 @@ std::vector<Eigen::MatrixXd> measure_subject_geometry(BodyModel& body, const Poi
   return own_spread;
 }
 
+void calibrate_rigid_lengths(BodyModel& calibrated, const BodyModel& measured,
+                             const std::vector<Eigen::MatrixXd>& own_spread, double tolerance) {
+  for (size_t i = 0; i < measured.fit_sets().size(); ++i) {
+    if (own_spread[i].size() == 0) continue;
+    const FitSet& set = measured.fit_sets()[i];
+    Eigen::MatrixXd lengths = calibrated.fit_sets()[i].lengths;
+    for (Eigen::Index a = 0; a < set.own; ++a)
+      for (Eigen::Index b = a + 1; b < set.own; ++b)
+        if (own_spread[i](a, b) <= tolerance) lengths(a, b) = lengths(b, a) = set.lengths(a, b);
+    calibrated.set_geometry(i, calibrated.fit_sets()[i].shape, lengths);
+  }
+}
+
 }  // namespace mocaplabel::robust

@@ -25,4 +25,14 @@ std::vector<Eigen::MatrixXd> measure_subject_geometry(BodyModel& body, const Poi
                                                       const std::int32_t* labels, const float* confidence,
                                                       float min_confidence);
 
+// The calibrated body: each fit set of `calibrated` (the template at the
+// subject's size) takes measured's distance between two of its own markers
+// wherever that distance strayed no more than `tolerance` (own_spread as
+// measure_subject_geometry returns it); a distance that strayed more did not
+// join two markers of one rigid segment as labeled (a ghost or a neighbour's
+// point held a label) and keeps the template's length. Shapes and joint
+// spreads stay the template's.
+void calibrate_rigid_lengths(BodyModel& calibrated, const BodyModel& measured,
+                             const std::vector<Eigen::MatrixXd>& own_spread, double tolerance);
+
 }  // namespace mocaplabel::robust
