@@ -251,11 +251,40 @@ def rigid_onto(src, dst, points):
     return (points - cs) @ rot + cd
 
 
+def on_own_segment(markerset, marker, guess, rest, have, src):
+    """``guess`` (a marker the frame ``rest`` lacks, moved there by a whole-body fit) moved to
+    the nearest place that keeps its distances in ``src`` to the frame's markers of its own
+    segment and to the nearest marker of the parent segment (the joint): a whole-body fit
+    carries the marker with the trunk, and a limb in another pose than ``src``'s would leave it
+    off its segment (subject02_running's L.Bicep 0.40 m from its elbow)."""
+    seg = np.asarray(markerset.marker_segments)
+    own = [k for k in np.flatnonzero((seg == seg[marker]) & have) if k != marker]
+    parent = markerset.segment_parents[seg[marker]]
+    joint = [k for k in np.flatnonzero((seg == parent) & have)] if parent >= 0 else []
+    if joint:
+        own.append(min(joint, key=lambda k: np.linalg.norm(src[k] - src[marker])))
+    if not own:
+        return guess
+    anchors = rest[own]
+    lengths = np.linalg.norm(src[own] - src[marker], axis=1)
+    x = np.array(guess, dtype=np.float64)
+    for _ in range(50):  # Gauss-Newton on the distances, from the guess: the nearest solution
+        d = x - anchors
+        norm = np.maximum(np.linalg.norm(d, axis=1), 1e-9)
+        jac, res = d / norm[:, None], norm - lengths
+        step = np.linalg.lstsq(jac, -res, rcond=None)[0]
+        x += step
+        if np.linalg.norm(step) < 1e-7:
+            break
+    return x
+
+
 def own_labels_model(markerset, truth, static):
     """Template "own": the take's fullest labeled frame (the first of the fullest); a marker it
     lacks (subject02_running never sees L.Bicep) comes from the static template, moved onto the
-    frame by the rigid fit (Kabsch) of the markers both have. Without a static template (static
-    None) the marker comes from the nearest frame that sees it, fitted the same way."""
+    frame by the rigid fit (Kabsch) of the markers both have, then onto its own segment
+    (on_own_segment). Without a static template (static None) the marker comes from the nearest
+    frame that sees it, fitted the same way."""
     from mocaplabel import _core
 
     seen = np.isfinite(truth).all(axis=2)
@@ -264,7 +293,9 @@ def own_labels_model(markerset, truth, static):
     have = seen[frame]
     if not have.all() and static is not None:
         src = np.asarray(static.rest, dtype=np.float64)
-        rest[~have] = rigid_onto(src[have], rest[have], src[~have])
+        guess = rigid_onto(src[have], rest[have], src[~have])
+        for m, g in zip(np.flatnonzero(~have), guess):
+            rest[m] = on_own_segment(markerset, m, g, rest, have, src)
     elif not have.all():
         order = np.argsort(np.abs(np.arange(truth.shape[0]) - frame), kind="stable")
         for m in np.flatnonzero(~have):
@@ -272,7 +303,9 @@ def own_labels_model(markerset, truth, static):
             if f is None:
                 raise ValueError(f"the take never sees {markerset.marker_names[m]}: no own template")
             both = have & seen[f]
-            rest[m] = rigid_onto(truth[f][both].astype(np.float64), rest[both], truth[f][[m]].astype(np.float64))[0]
+            src = truth[f].astype(np.float64)
+            guess = rigid_onto(src[both], rest[both], src[[m]])[0]
+            rest[m] = on_own_segment(markerset, m, guess, rest, both, src)
     return _core.SkeletonModel(markerset, rest)
 
 

@@ -108,7 +108,7 @@ class RobustParams:
     length_tolerance: float  # default 0.012
     length_slack: float  # default 0.08
     confirm_frames: int  # default 10
-    init_candidates: int  # default 6
+    init_candidates: int  # default 24
     reinit_share: float  # default 0.5
     backward_pass: bool  # default True
     refine_geometry: bool  # default True

@@ -18,7 +18,7 @@ struct RobustParams {
   double length_tolerance = 0.012;
   double length_slack = 0.08;
   int confirm_frames = 10;
-  int init_candidates = 6;
+  int init_candidates = 24;
   double reinit_share = 0.5;
   bool backward_pass = true;
   bool refine_geometry = true;
