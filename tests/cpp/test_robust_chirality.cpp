@@ -15,7 +15,6 @@
 
 #include "robust/body_model.hpp"
 #include "robust/chirality_check.hpp"
-#include "robust/swap_check.hpp"
 #include "test_robust_figure.hpp"
 
 namespace mocaplabel::robust {
@@ -112,26 +111,6 @@ TEST(RobustChirality, FramesWithAMirroredPairAreRepairedOthersKept) {
     std::swap(labels[static_cast<size_t>(f * x.markers + 15)], labels[static_cast<size_t>(f * x.markers + 16)]);
   EXPECT_EQ(exchange_mirrored_frames(x.body, x.take, labels.data()), 15);
   EXPECT_EQ(labels, x.right_labels());
-}
-
-// Not a mirror, but the same take-level family: a marker the subject never
-// wears (its slot empty in every frame) whose label sits on its segment
-// mate's point is moved to the mate by the distances to the segments around.
-TEST(RobustNeighbourCheck, LabelOfANeverSeenMarkerOnItsMateIsMoved) {
-  const SkeletonModel model = figure();
-  const BodyModel body(model);
-  std::mt19937 rng(9);
-  const int frames = 40, markers = model.marker_count();
-  std::vector<float> xyz = another_subject_take(model, frames, rng);
-  std::vector<std::int32_t> labels = identity_labels(frames, markers);
-  for (int f = 0; f < frames; ++f) {
-    for (int c = 0; c < 3; ++c) xyz[static_cast<size_t>((f * markers + 15) * 3 + c)] = std::nanf("");
-    labels[static_cast<size_t>(f * markers + 15)] = -1;
-    labels[static_cast<size_t>(f * markers + 16)] = 15;  // al2's point labeled al1
-  }
-  const PointFrames take{xyz.data(), frames, markers};
-  EXPECT_EQ(exchange_by_neighbours(body, take, labels.data(), 0.012 * body.height(), 0.08), 1);
-  for (int f = 0; f < frames; ++f) EXPECT_EQ(labels[static_cast<size_t>(f * markers + 16)], 16);
 }
 
 }  // namespace

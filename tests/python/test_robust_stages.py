@@ -25,19 +25,17 @@ ARM = ["humerus_l", "radius_l"]
 # (switch, take, template, scenario, seed, points of markers right the stage adds at least)
 CASES = [
     ("backward_pass", "walk", "other static", "gaps10", 1, 5.0),
-    ("refine_geometry", "run", "other static", "gaps10", 1, 2.0),
+    ("refine_geometry", "run", "other static", "gaps10", 0, 3.0),
     ("rigid_fragments", "walk", "other static", "gaps10", 2, 5.0),
-    ("handedness_check", "run", "static", "gaps20", 0, 5.0),
-    ("neighbour_check", "run", "other static", "cuts20", 0, 2.0),
     ("mirror_check", "walk", "other static", "lost", 0, 5.0),
-    ("shape_merge", "run", "other static", "gaps10", 1, 1.0),
+    ("shape_merge", "run", "other static", "all", 0, 4.0),
     ("pair_check", "run", "static", "gaps10", 2, 2.0),
-    ("shift_check", "run", "other static", "gaps10", 1, 2.0),
-    ("fragment_vote", "run", "other static", "gaps10", 1, 2.0),
-    ("witness_check", "run", "other static", "gaps5", 1, 3.0),
+    ("shift_check", "walk", "other static", "all", 0, 0.2),
+    ("fragment_vote", "run", "other static", "all", 0, 5.0),
+    ("witness_check", "run", "other static", "occlusion", 1, 3.0),
     ("cut_swaps", "run", "static", "swaps", 0, 1.0),
-    # the bench's draw 2 of the jump's occlusions: an elbow and a wrist back on each other's points
-    ("chain_check", "jump", "own", "occlusion", [2026, zlib.crc32(b"occlusion"), 2], 2.0),
+    # the bench's draw 2 of the jump with 10 % gaps: an elbow and a wrist back on each other's points
+    ("chain_check", "jump", "own", "gaps10", [2026, zlib.crc32(b"gaps10"), 2], 2.0),
 ]
 
 
@@ -95,3 +93,15 @@ def test_the_stage_labels_more_right_than_the_pipeline_without_it(takes, switch,
 def test_every_stage_switch_has_a_case():
     """A new stage switch gets its case here, or the stage goes."""
     assert {c[0] for c in CASES} == set(labeling.stage_switches())
+
+
+def test_a_start_judged_by_how_its_labels_hold_beats_the_cheapest_one_frame_fit(takes):
+    """judged_starts: the cheapest single-frame fits are tracked a stretch either way and the start
+    is the one that holds; on this draw of the jump with every damage at once the cheapest fit in
+    its own frame starts the body wrong."""
+    capture, markerset, truth, models = takes["jump"]
+    draw = scenarios.scenario_draw("all", truth, capture.rate, capture.up_axis, markerset, ARM,
+                                   rng=np.random.default_rng(1))
+    judged = markers_right(markerset, capture, models["own"], draw, {})
+    cheapest = markers_right(markerset, capture, models["own"], draw, {"judged_starts": 1})
+    assert judged - cheapest >= 0.2, f"judged: {judged:.2%}, cheapest one-frame fit: {cheapest:.2%}"

@@ -39,8 +39,7 @@ def test_every_label_is_traced_to_a_stage_and_the_trace_changes_nothing(damaged)
     assert (traced.changed_by == traced.stage_names.index("first_sweep")).sum() > 0.5 * labeled.sum()
 
 
-@pytest.mark.parametrize("stage, flag", [("handedness_check", "handedness_check"),
-                                         ("neighbour_check", "neighbour_check"), ("second_sweep", "backward_pass"),
+@pytest.mark.parametrize("stage, flag", [("second_sweep", "backward_pass"),
                                          ("fragment_vote", "fragment_vote"), ("witness_check", "witness_check")])
 def test_a_stage_switched_off_does_not_run(damaged, stage, flag):
     take, raw = damaged

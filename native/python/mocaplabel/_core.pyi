@@ -109,12 +109,11 @@ class RobustParams:
     length_slack: float  # default 0.08
     confirm_frames: int  # default 10
     init_candidates: int  # default 24
+    judged_starts: int  # default 3
     reinit_share: float  # default 0.5
     backward_pass: bool  # default True
     refine_geometry: bool  # default True
     rigid_fragments: bool  # default True
-    handedness_check: bool  # default True
-    neighbour_check: bool  # default True
     mirror_check: bool  # default True
     chain_check: bool  # default True
     pair_check: bool  # default True

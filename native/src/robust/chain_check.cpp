@@ -17,7 +17,7 @@ namespace {
 constexpr Index kMinStretch = 4;
 // A frame votes when the labels miss the distances by more than a rigid
 // distance may (the length tolerance, not the joint's looser one) and the
-// exchange keeps them four times better, as in exchange_by_neighbours; most
+// exchange keeps them four times better; most
 // of the stretch's frames with a neighbour labeled must vote.
 constexpr double kRatio = 0.25;
 constexpr double kMajority = 0.6;

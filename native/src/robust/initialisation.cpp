@@ -348,8 +348,8 @@ double structure_cost(const BodyModel& body, const Eigen::MatrixX3d& points, con
 // exchanging pairs while that lowers the segment's shape residual.
 void unswap_mirrored_pairs(const BodyModel& body, const Eigen::MatrixX3d& points, std::vector<int>& assigned) {
   for (const auto& set : body.fit_sets()) {
-    // Smaller sets are left to the take-level check (swap_check), which
-    // votes over many frames instead of trusting one.
+    // Smaller sets are left to the take-level checks (chirality_check,
+    // chain_check), which vote over many frames instead of trusting one.
     if (set.own < 4) continue;
     for (int round = 0; round < 3; ++round) {
       const double now = shape_residual(body, set, points, assigned);

@@ -22,7 +22,6 @@
 #include "robust/seed_check.hpp"
 #include "robust/shape_merge.hpp"
 #include "robust/subject_geometry.hpp"
-#include "robust/swap_check.hpp"
 #include "robust/sweep_merge.hpp"
 #include "robust/take_pieces.hpp"
 #include "robust/tracker.hpp"
@@ -70,7 +69,7 @@ RigidFragmentOptions rigid_options(const PieceState& s) {
 // ---- The stages of one piece, in the order they run (kPieceStages). ----
 
 void find_start(PieceState& s) {
-  s.start = choose_start(s.templ, s.take, s.up, s.init_gate(), s.params.init_candidates);
+  s.start = choose_start(s.templ, s.take, s.fragments, s.params, s.up, s.init_gate());
   ++s.done;
   if (!s.found()) return;  // no frame with three points: nothing to label
   s.body.scale_shapes(s.start.init.scale);
@@ -83,10 +82,6 @@ void first_sweep(PieceState& s) {
   sweep(tracker, s.start.frame, s.take.frames - 1, 0, SweepOutput{s.labels, s.confidence, s.positions}, s);
 }
 
-void handedness(PieceState& s) { exchange_by_handedness(s.body, s.take, s.labels); }
-void neighbours(PieceState& s) {
-  exchange_by_neighbours(s.body, s.take, s.labels, s.tolerance(), s.params.length_slack);
-}
 void chirality(PieceState& s) { exchange_by_chirality(s.body, s.take, s.labels); }
 
 void adopt_fragments(PieceState& s, const BodyModel& body) {
@@ -163,8 +158,6 @@ struct PieceStage {
 const PieceStage kPieceStages[] = {
     {"start", nullptr, find_start},
     {"first_sweep", nullptr, first_sweep},
-    {"handedness_check", &RobustParams::handedness_check, handedness},
-    {"neighbour_check", &RobustParams::neighbour_check, neighbours},
     {"chirality_check", &RobustParams::mirror_check, chirality},
     {"rigid_fragments", &RobustParams::rigid_fragments, rigid_fragments_first},
     {"measure_subject", &RobustParams::refine_geometry, measure_subject},

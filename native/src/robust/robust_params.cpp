@@ -26,7 +26,11 @@ const std::vector<ParamInfo<RobustParams>>& robust_param_table() {
       {"confirm_frames", &P::confirm_frames, 0, 100000, false, false,
        "frames a marker re-found from segment distances alone must then be tracked to keep its labels"},
       {"init_candidates", &P::init_candidates, 1, 1000, false, false,
-       "frames tried as starting points, one per equal window of the take; the best template fit wins"},
+       "frames tried as starting points, one per equal window of the take (the fullest frame of each)"},
+      // Each judged start costs a 61-frame track.
+      {"judged_starts", &P::judged_starts, 1, 1000, false, false,
+       "of those, the cheapest template fits tracked 30 frames either way; the one whose labels fit the body "
+       "best over them starts the take (1: the cheapest fit in its own frame)"},
       {"reinit_share", &P::reinit_share, 0, 1, true, false,
        "re-initialise when fewer than this share of the markers keep a label while the frame has as many points"},
       {"backward_pass", &P::backward_pass, 0, 0, false, false,
@@ -38,10 +42,6 @@ const std::vector<ParamInfo<RobustParams>>& robust_param_table() {
       {"rigid_fragments", &P::rigid_fragments, 0, 0, false, false,
        "give a marker left unlabeled, or whose labels break its distances, the free fragment that keeps them "
        "(needs fragments)"},
-      {"handedness_check", &P::handedness_check, 0, 0, false, false,
-       "after the first sweep, undo exchanges that flip a segment's tetrahedra (with its parent's marker)"},
-      {"neighbour_check", &P::neighbour_check, 0, 0, false, false,
-       "after the first sweep, undo exchanges of a segment's two markers that break distances across joints"},
       // Where the template's distances cannot decide (another subject).
       {"mirror_check", &P::mirror_check, 0, 0, false, false,
        "undo exchanges of two markers of a segment that mirror it, by the signs of the tetrahedra of the template"},

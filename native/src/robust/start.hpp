@@ -1,8 +1,10 @@
-// Where the robust labeler finds the body without any history: of the
-// fullest frame of each window of a piece, the one whose template fit is
-// cheapest. With ghosts the fullest frames are those with the most ghosts,
-// and the single-frame fit cost of another subject's template does not tell
-// a right fit from a wrong one reliably (see docs/labeling.md, open problems).
+// Where the robust labeler finds the body without any history: the fullest
+// frame of each window of a piece is fitted, and of the cheapest fits the one
+// whose labels hold best over a stretch of frames either way starts the
+// piece. The fullest frames are those with the most ghosts, and a single
+// frame's fit cost tells a right fit from a wrong one poorly (another
+// subject's template fits every frame mediocrely); a stretch of tracking
+// shows which start holds.
 #pragma once
 
 #include <cstdint>
@@ -10,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "mocaplabel/core/point_frames.hpp"
+#include "mocaplabel/robust/robust_params.hpp"
 #include "robust/body_model.hpp"
 #include "robust/initialisation.hpp"
 
@@ -20,10 +23,13 @@ struct Start {
   InitResult init;
 };
 
-// In each of n equal windows of the take, the frame with the most points;
-// the candidate whose template fit is cheapest wins. gate: residual scale
-// (metres at template size).
-Start choose_start(const BodyModel& templ, const PointFrames& take, const Eigen::Vector3d& up, double gate, int n);
+// In each of params.init_candidates equal windows of the take, the frame with
+// the most points is fitted; the few cheapest fits are each tracked a short
+// stretch either way and the one whose labels fit the body best over the
+// stretch starts the take (a fit that ghosts or one frame's coincidence made
+// cheap does not hold). gate: residual scale (metres at template size).
+Start choose_start(const BodyModel& templ, const PointFrames& take, const std::int32_t* fragments,
+                   const RobustParams& params, const Eigen::Vector3d& up, double gate);
 
 // Writes the start's labels and confidences into the take's (frames, points) arrays.
 void write_start(const Start& start, const PointFrames& take, double gate, std::int32_t* labels, float* conf);

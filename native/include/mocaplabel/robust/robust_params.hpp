@@ -19,12 +19,11 @@ struct RobustParams {
   double length_slack = 0.08;
   int confirm_frames = 10;
   int init_candidates = 24;
+  int judged_starts = 3;
   double reinit_share = 0.5;
   bool backward_pass = true;
   bool refine_geometry = true;
   bool rigid_fragments = true;
-  bool handedness_check = true;
-  bool neighbour_check = true;
   bool mirror_check = true;
   bool chain_check = true;
   bool pair_check = true;
