@@ -28,13 +28,11 @@ def right_share(lab, raw):
 
 
 def test_templates_of_another_build():
-    # Measured: 8 of these 10 takes all right with the check, 3 without it. The two it misses
-    # have the synthetic forearm's wrist pair nearly coplanar with its other markers, so a
-    # centimetre of another build turns the signs too.
-    with_check = without = 0
+    # All 10 are right. The mirror check's worth is a bench draw in test_robust_stages.py; on these
+    # takes it does not decide (with markers 2 cm off, 4 of 10 are right with it and 7 without it:
+    # docs/labeling.md, nearly flat segments).
+    right = 0
     for seed in range(10):
         raw, template = another_build(seed)
-        with_check += right_share(label(template, raw), raw) == 1.0
-        without += right_share(label(template, raw, mirror_check=False), raw) == 1.0
-    assert with_check >= 8
-    assert without < with_check
+        right += right_share(label(template, raw), raw) == 1.0
+    assert right == 10
