@@ -372,9 +372,15 @@ void unswap_mirrored_pairs(const BodyModel& body, const Eigen::MatrixX3d& points
 
 }  // namespace
 
-double labels_structure_cost(const BodyModel& body, const Eigen::MatrixX3d& points, const std::vector<int>& assigned,
+double labels_structure_cost(const BodyModel& body, const FramePoints& fp, const std::int32_t* row,
                              const Eigen::MatrixX3d& pred, double gate) {
-  return structure_cost(body, points, assigned, pred, gate);
+  const int n_markers = body.marker_count();
+  std::vector<int> assigned(static_cast<size_t>(n_markers), -1);
+  for (size_t r = 0; r < fp.slots.size(); ++r) {
+    const std::int32_t m = row[fp.slots[r]];
+    if (m >= 0 && m < n_markers) assigned[static_cast<size_t>(m)] = static_cast<int>(r);
+  }
+  return structure_cost(body, fp.xyz, assigned, pred, gate);
 }
 
 double search_yaw(const Eigen::MatrixX3d& upright_template, const Eigen::MatrixX3d& points, const Eigen::Vector3d& up,

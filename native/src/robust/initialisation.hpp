@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "robust/body_model.hpp"
+#include "robust/frame_points.hpp"
 
 namespace mocaplabel::robust {
 
@@ -21,14 +22,16 @@ struct InitResult {
   int assigned = 0;
 };
 
+// How well a frame's labels fit the body, as InitResult::cost: each
+// segment's rigid fit to its labeled points (its markers' rows of pred where
+// it has too few labeled). fp: the frame's present points; row: the frame's
+// labels per slot (-1 = none).
+double labels_structure_cost(const BodyModel& body, const FramePoints& fp, const std::int32_t* row,
+                             const Eigen::MatrixX3d& pred, double gate);
+
 // points: the frame's present points (n x 3); up: unit vertical of the take.
 // gate: residual (metres, at template scale) beyond which a point is not
 // taken as a marker. Returns cost 1 and nothing assigned when n < 3.
-// How well labels (per marker: row of points, or -1) fit the body, as
-// InitResult::cost: each segment's rigid fit (pred where it has too few).
-double labels_structure_cost(const BodyModel& body, const Eigen::MatrixX3d& points, const std::vector<int>& assigned,
-                             const Eigen::MatrixX3d& pred, double gate);
-
 InitResult initialise_frame(const BodyModel& body, const Eigen::MatrixX3d& points, const Eigen::Vector3d& up,
                             double gate);
 

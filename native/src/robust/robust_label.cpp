@@ -43,19 +43,9 @@ constexpr Index kRigidMinFrames = 20;
 // most markers gone is bridged by the tracker; longer, every piece starts anew.
 constexpr Index kMinLostRun = 3;
 
-// One sweep: forward from `from` to `to_fwd` and backward from `from` to `to_bwd`
-// (inclusive), starting from the labels already in `out` at `from`.
+// A sweep of the piece that reports its frames as progress.
 void sweep(Tracker& tracker, Index from, Index to_fwd, Index to_bwd, const SweepOutput& out, PieceState& s) {
-  tracker.seed(from, +1, out);
-  for (Index t = from + 1; t <= to_fwd; ++t) {
-    tracker.step(t, +1, out);
-    s.progress.update(++s.done);
-  }
-  tracker.seed(from, -1, out);
-  for (Index t = from - 1; t >= to_bwd; --t) {
-    tracker.step(t, -1, out);
-    s.progress.update(++s.done);
-  }
+  tracker.sweep(from, to_fwd, to_bwd, out, [&] { s.progress.update(++s.done); });
 }
 
 RigidFragmentOptions rigid_options(const PieceState& s) {

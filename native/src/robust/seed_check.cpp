@@ -13,16 +13,10 @@ int drop_doubtful_seed_labels(const BodyModel& templ, const PointFrames& take, I
   gather_frame(take, frame, fp);
   if (fp.size() < 3) return 0;
   const InitResult fresh = initialise_frame(templ, fp.xyz, up, gate);
-  const int n_markers = templ.marker_count();
   std::int32_t* row = labels + frame * take.points;
-  // Both labelings as rows of fp per marker, judged by the start's own cost
-  // (each segment's rigid fit, the fresh fit's positions where too few).
-  std::vector<int> seeded(static_cast<size_t>(n_markers), -1);
-  for (size_t r = 0; r < fp.slots.size(); ++r) {
-    const std::int32_t m = row[fp.slots[r]];
-    if (m >= 0 && m < n_markers) seeded[static_cast<size_t>(m)] = static_cast<int>(r);
-  }
-  const double cost = labels_structure_cost(templ, fp.xyz, seeded, fresh.fitted, gate * fresh.scale);
+  // Both labelings judged by the start's own cost (each segment's rigid fit,
+  // the fresh fit's positions where too few).
+  const double cost = labels_structure_cost(templ, fp, row, fresh.fitted, gate * fresh.scale);
   if (cost <= fresh.cost) return 0;
   std::vector<int> fresh_label(fp.slots.size(), -1);
   for (size_t m = 0; m < fresh.point_of_marker.size(); ++m)

@@ -54,23 +54,15 @@ double held_cost(const Start& start, const BodyModel& templ, const PointFrames& 
   BodyModel body = templ;
   body.scale_shapes(start.init.scale);
   Tracker tracker(body, templ, stretch, stretch_fragments, params, up);
-  const SweepOutput out{labels.data(), confidence.data(), nullptr};
-  tracker.seed(here.frame, +1, out);
-  for (Index t = here.frame + 1; t < stretch.frames; ++t) tracker.step(t, +1, out);
-  tracker.seed(here.frame, -1, out);
-  for (Index t = here.frame - 1; t >= 0; --t) tracker.step(t, -1, out);
+  tracker.sweep(here.frame, stretch.frames - 1, 0, SweepOutput{labels.data(), confidence.data(), nullptr});
   FramePoints fp;
-  std::vector<int> assigned(static_cast<size_t>(templ.marker_count()));
+  // No prediction: a segment with too few labels to fit costs as unlabeled.
   const Eigen::MatrixX3d no_prediction = Eigen::MatrixX3d::Zero(templ.marker_count(), 3);
   double total = 0.0;
   for (Index f = 0; f < stretch.frames; ++f) {
     gather_frame(stretch, f, fp);
-    std::fill(assigned.begin(), assigned.end(), -1);
-    for (Index r = 0; r < fp.size(); ++r) {
-      const std::int32_t m = labels[static_cast<size_t>(stretch.cell(f, fp.slots[static_cast<size_t>(r)]))];
-      if (m >= 0) assigned[static_cast<size_t>(m)] = static_cast<int>(r);
-    }
-    total += labels_structure_cost(body, fp.xyz, assigned, no_prediction, gate * start.init.scale);
+    total +=
+        labels_structure_cost(body, fp, labels.data() + f * stretch.points, no_prediction, gate * start.init.scale);
   }
   return total / static_cast<double>(std::max<Index>(1, stretch.frames));
 }
@@ -82,6 +74,7 @@ Start choose_start(const BodyModel& templ, const PointFrames& take, const std::i
   std::vector<Start> candidates = start_candidates(templ, take, up, gate, params.init_candidates);
   if (candidates.empty()) return Start{};
   const size_t judged = std::min<size_t>(static_cast<size_t>(params.judged_starts), candidates.size());
+  if (judged == 1) return std::move(candidates.front());
   size_t best = 0;
   double best_cost = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < judged; ++i) {

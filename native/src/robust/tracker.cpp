@@ -61,6 +61,20 @@ int Tracker::linked_marker(Index row) const {
   return it != prev_fragments_.end() && it->first == f ? it->second : -1;
 }
 
+void Tracker::sweep(Index from, Index to_fwd, Index to_bwd, const SweepOutput& out,
+                    const std::function<void()>& after_frame) {
+  seed(from, +1, out);
+  for (Index t = from + 1; t <= to_fwd; ++t) {
+    step(t, +1, out);
+    if (after_frame) after_frame();
+  }
+  seed(from, -1, out);
+  for (Index t = from - 1; t >= to_bwd; --t) {
+    step(t, -1, out);
+    if (after_frame) after_frame();
+  }
+}
+
 void Tracker::seed(Index frame, int dir, const SweepOutput& out) {
   gather_frame(take_, frame, frame_);
   const int n_markers = body_.marker_count();

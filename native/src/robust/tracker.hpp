@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -45,6 +46,11 @@ class Tracker {
   void seed(Index frame, int dir, const SweepOutput& out);
   // Labels frame t from the state left by frame t - dir (dir = +1 or -1).
   void step(Index t, int dir, const SweepOutput& out);
+  // One sweep: forward from `from` to `to_fwd` and backward from `from` to
+  // `to_bwd` (inclusive), starting from the labels already in `out` at
+  // `from`; after_frame (if any) runs after each frame labeled.
+  void sweep(Index from, Index to_fwd, Index to_bwd, const SweepOutput& out,
+             const std::function<void()>& after_frame = nullptr);
 
   // With shapes measured on the subject, undo exchanged labels inside a
   // segment as soon as its shape shows them (off while the shapes are the
