@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
+#include <functional>
 
 #include "c3d_test_builder.hpp"
 #include "mocaplabel/core/errors.hpp"
@@ -24,7 +26,9 @@ std::vector<float> sample_points(bool floats) {
   return v;
 }
 
-std::vector<std::uint8_t> sample_file(C3dProcessor p, bool floats, int analog_channels = 0) {
+// `more` adds parameters of its own.
+std::vector<std::uint8_t> sample_file(C3dProcessor p, bool floats, int analog_channels = 0,
+                                      const std::function<void(Builder&)>& more = {}) {
   Builder b(p, floats);
   b.group(1, "POINT");
   b.group(2, "ANALOG");
@@ -35,6 +39,7 @@ std::vector<std::uint8_t> sample_file(C3dProcessor p, bool floats, int analog_ch
   b.param_strings(1, "UNITS", {"mm"}, 2);
   b.param_i16(2, "USED", {analog_channels});
   b.param_f32(2, "RATE", 400.0f);  // 4 analog samples per point frame
+  if (more) more(b);
   // Integer files store coordinates / scale.
   std::vector<float> pts = sample_points(floats);
   if (!floats)
@@ -52,7 +57,7 @@ void expect_sample(const io::Capture& c) {
   for (int f = 0; f < 3; ++f) {
     EXPECT_FLOAT_EQ(c.xyz[static_cast<std::size_t>(f * 6 + 0)], (100.0f + f) * 0.001f);
     EXPECT_FLOAT_EQ(c.xyz[static_cast<std::size_t>(f * 6 + 2)], 0.3f);
-    EXPECT_FLOAT_EQ(c.residuals[static_cast<std::size_t>(f * 2)], 2.0f * 0.5f);
+    EXPECT_FLOAT_EQ(c.residuals[static_cast<std::size_t>(f * 2)], 2.0f * 0.5f * 0.001f);  // byte x scale, mm to metres
   }
   EXPECT_TRUE(std::isnan(c.xyz[9]));  // frame 1, point 1
   EXPECT_LT(c.residuals[3], 0.0f);
@@ -93,6 +98,72 @@ TEST_P(AllProcessors, SkipsAnalogSizedByParameters) {
   auto [p, floats] = GetParam();
   auto bytes = sample_file(p, floats, 3);
   expect_sample(io::read_c3d_bytes(bytes.data(), bytes.size(), "analog.c3d"));
+}
+
+// A parameter no writer owns comes back after read -> write -> read with its
+// values, case and description, whatever byte order the source used; one the
+// writer derives (POINT:RATE) does not come along.
+TEST_P(AllProcessors, CarriesParametersItDoesNotOwn) {
+  auto [p, floats] = GetParam();
+  const auto source = sample_file(p, floats, 0, [](Builder& b) {
+    b.group(3, "Subjects");
+    b.param_strings(1, "ANGLES", {"RASI"}, 4);  // names a point
+    b.param_i16(3, "Used", {1});
+    b.param_f32(3, "Height", 1.75f);
+    b.param_strings(3, "NAMES", {"Jo"}, 2);
+  });
+  const io::Capture read = io::read_c3d_bytes(source.data(), source.size(), "carry.c3d");
+  ASSERT_EQ(read.c3d_parameters.size(), 4u);  // ANGLES and the three of "Subjects"
+  EXPECT_TRUE(read.c3d_parameters[0].names_points);
+  const auto bytes = io::c3d_bytes(read);
+  const io::Capture back = io::read_c3d_bytes(bytes.data(), bytes.size(), "written.c3d");
+  // Beside them the written file holds what the writer adds (its MANUFACTURER, TRIAL:CAMERA_RATE).
+  auto find = [](const io::Capture& c, const std::string& group, const std::string& name) {
+    for (const auto& q : c.c3d_parameters)
+      if (q.group == group && q.name == name) return &q;
+    return static_cast<const io::C3dCarriedParameter*>(nullptr);
+  };
+  for (const auto& a : read.c3d_parameters) {
+    const auto* c = find(back, a.group, a.name);
+    ASSERT_NE(c, nullptr) << a.group << ":" << a.name;
+    EXPECT_EQ(c->dims, a.dims);
+    EXPECT_EQ(c->data, a.data) << c->name;
+  }
+  float height;
+  std::memcpy(&height, find(back, "Subjects", "Height")->data.data(), 4);
+  EXPECT_EQ(height, 1.75f);  // Intel bytes, from any source
+  // A point list keeps only the points written: without RASI, ANGLES goes.
+  io::Capture one = back;
+  one.columns = 1;
+  one.labels = {"LASI"};
+  one.xyz.resize(static_cast<std::size_t>(one.frames) * 3);
+  one.residuals.clear();
+  one.descriptions.clear();
+  const auto fewer = io::c3d_bytes(one);
+  EXPECT_EQ(find(io::read_c3d_bytes(fewer.data(), fewer.size(), "one.c3d"), "POINT", "ANGLES"), nullptr);
+  EXPECT_NE(find(back, "POINT", "ANGLES"), nullptr);
+}
+
+// What py-c3d and the C3D manual check: the header's analog samples per frame
+// is ANALOG:RATE / POINT:RATE and its analog words ANALOG:USED times that; the
+// confidence in its analog channels reads back.
+TEST(C3dWriter, HeaderAgreesWithTheAnalogParametersAndConfidenceReadsBack) {
+  io::Capture c;
+  c.frames = 2;
+  c.columns = 2;
+  c.rate = 120;
+  c.labels = {"A", "B"};
+  c.xyz = {0.1f, 0.2f, 0.3f, NAN, NAN, NAN, 0.4f, 0.5f, 0.6f, 0.7f, 0.8f, 0.9f};
+  for (bool with_confidence : {false, true}) {
+    c.confidence = with_confidence ? std::vector<float>{0.9f, 0.0f, 0.5f, 1.0f} : std::vector<float>{};
+    const auto bytes = io::c3d_bytes(c);
+    const auto word = [&](int n) { return bytes[static_cast<std::size_t>(2 * (n - 1))] | bytes[2 * n - 1] << 8; };
+    EXPECT_EQ(word(10), 1);  // ANALOG:RATE is the point rate
+    EXPECT_EQ(word(3), with_confidence ? 2 : 0);
+    const auto back = io::read_c3d_bytes(bytes.data(), bytes.size(), "conf.c3d");
+    EXPECT_EQ(back.confidence, c.confidence);
+    EXPECT_EQ(back.xyz[6], 0.4f);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(C3dReader, AllProcessors,

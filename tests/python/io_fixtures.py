@@ -14,8 +14,8 @@ def small_capture(frames=7, columns=4, seed=3, units="m", up_axis="Z", residuals
     points[missing] = np.nan
     res = None
     if residuals:
-        # Multiples of the C3D writer's 0.01 step, so they survive its byte exactly.
-        res = (rng.integers(1, 101, (frames, columns)) * 0.01).astype(np.float32)
+        # Multiples of the C3D writer's finest step (0.1 mm) within its byte, so they survive it.
+        res = (rng.integers(1, 101, (frames, columns)) * 1e-4).astype(np.float32)
         res[missing] = -1.0
     return mocaplabel.Capture(points, [f"M{k}" for k in range(columns)], rate=120.0, first_frame=23,
                               residuals=res, up_axis=up_axis, meta={"units": units})

@@ -64,7 +64,7 @@ def test_c3d_residuals_round_trip_with_missing_and_filled(tmp_path):
     cap.points[1, 1] = [0.5, 0.5, 0.5]
     write_capture(tmp_path / "r.c3d", cap)
     back = read_capture(tmp_path / "r.c3d")
-    np.testing.assert_allclose(back.residuals, cap.residuals, atol=1e-6)
+    np.testing.assert_allclose(back.residuals, cap.residuals, atol=1e-8)  # metres, like the points
     assert back.residuals[1, 1] == 0.0
     assert (back.residuals[np.isnan(back.points[..., 0])] == -1).all()
 

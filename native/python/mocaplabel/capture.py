@@ -17,8 +17,15 @@ class Capture:
     labels: one name per column.
     rate: samples per second.
     first_frame: number of the first frame in the source file.
-    residuals: optional (frames, columns) float32; negative = missing, as in C3D.
+    residuals: optional (frames, columns) float32 metres, as in C3D: negative = missing,
+        0 = filled (never measured), > 0 a measured sample's fit error (for a labeled take:
+        how far the point is from where the labeled body puts that marker).
     up_axis: "Y" or "Z", as the file gives it.
+    confidence: optional (frames, columns) float32 in [0, 1]: how sure the labeling is of
+        each sample's label (0 where none).
+    meta: what the source file said beyond the points ("format", "source", "units",
+        "descriptions", "screen": C3D (X_SCREEN, Y_SCREEN), "c3d_parameters": the source
+        parameters a C3D writer carries through).
     """
 
     points: np.ndarray
@@ -28,6 +35,7 @@ class Capture:
     residuals: np.ndarray | None = None
     up_axis: str = "Z"
     meta: dict = field(default_factory=dict)
+    confidence: np.ndarray | None = None
 
     def __post_init__(self):
         self.points = np.ascontiguousarray(self.points, dtype=np.float32)
@@ -39,6 +47,14 @@ class Capture:
             raise ValueError("rate must be positive")
         if self.up_axis not in ("Y", "Z"):
             raise ValueError("up_axis must be 'Y' or 'Z'")
+        for name in ("residuals", "confidence"):
+            values = getattr(self, name)
+            if values is not None:
+                values = np.ascontiguousarray(values, dtype=np.float32)
+                if values.shape != self.points.shape[:2]:
+                    raise ValueError(f"{name} must have shape (frames, columns) = {self.points.shape[:2]}, "
+                                     f"not {values.shape}")
+                setattr(self, name, values)
 
     @property
     def frames(self) -> int:

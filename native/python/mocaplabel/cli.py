@@ -204,6 +204,8 @@ def run_strip(args) -> int:
     stripped = raw.as_capture(capture.rate, up_axis=capture.up_axis, names="*{}", rng=rng)
     stripped.first_frame = capture.first_frame
     stripped.meta["units"] = capture.meta.get("units", "mm")
+    # What the file says beside the points (events, subjects, screen axes) stays with the take.
+    stripped.meta.update({k: capture.meta[k] for k in ("screen", "c3d_parameters") if k in capture.meta})
     seen = stripped.present()
     columns = []
     for k, marker in enumerate(stripped.meta["truth_markers"]):

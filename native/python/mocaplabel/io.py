@@ -60,6 +60,10 @@ def capture_from_fields(fields: dict, source: str = "", fmt: str = "") -> Captur
     meta = {"format": fmt, "source": source, "units": fields["units"]}
     if fields["descriptions"]:
         meta["descriptions"] = list(fields["descriptions"])
+    if any(fields["screen"]):
+        meta["screen"] = tuple(fields["screen"])
+    if fields["c3d_parameters"]:
+        meta["c3d_parameters"] = list(fields["c3d_parameters"])
     return Capture(
         points=fields["points"],
         labels=list(fields["labels"]),
@@ -68,6 +72,7 @@ def capture_from_fields(fields: dict, source: str = "", fmt: str = "") -> Captur
         residuals=fields["residuals"],
         up_axis=fields["up_axis"],
         meta=meta,
+        confidence=fields["confidence"],
     )
 
 
@@ -80,6 +85,9 @@ def to_z_up(capture: Capture) -> Capture:
         return capture
     p = capture.points
     turned = np.stack([p[..., 0], -p[..., 2], p[..., 1]], axis=-1)
+    meta = {**capture.meta, "converted_from": "Y-up"}
+    if "screen" in meta:
+        meta["screen"] = tuple(_TURNED_TO_Z_UP.get(axis, "") for axis in meta["screen"])
     return Capture(
         points=turned,
         labels=list(capture.labels),
@@ -87,8 +95,13 @@ def to_z_up(capture: Capture) -> Capture:
         first_frame=capture.first_frame,
         residuals=capture.residuals,
         up_axis="Z",
-        meta={**capture.meta, "converted_from": "Y-up"},
+        meta=meta,
+        confidence=capture.confidence,
     )
+
+
+# Where each screen axis of a Y-up file points after to_z_up's turn (x, y, z) -> (x, -z, y).
+_TURNED_TO_Z_UP = {"+X": "+X", "-X": "-X", "+Y": "+Z", "-Y": "-Z", "+Z": "-Y", "-Z": "+Y"}
 
 
 def write_capture(path: str, capture: Capture, units: str | None = None) -> None:
@@ -96,6 +109,8 @@ def write_capture(path: str, capture: Capture, units: str | None = None) -> None
 
     units: "mm" or "m" for C3D and TRC; default: the capture's source unit
     when that is "m", else "mm". PC2 and EXR are always metres.
+    A C3D keeps the source's screen axes and the parameters it carried
+    (meta "screen", "c3d_parameters"), and stores the confidence.
     """
     path = os.fspath(path)
     ext = format_of(path)
@@ -106,6 +121,7 @@ def write_capture(path: str, capture: Capture, units: str | None = None) -> None
     descriptions = capture.meta.get("descriptions") or []
     if len(descriptions) != capture.columns:
         descriptions = []
+    screen = tuple(capture.meta.get("screen") or ("", ""))
     write_atomically(path, lambda temporary: writer(
         temporary,
         capture.points,
@@ -116,6 +132,10 @@ def write_capture(path: str, capture: Capture, units: str | None = None) -> None
         up_axis=capture.up_axis,
         units=units,
         descriptions=list(descriptions),
+        confidence=capture.confidence,
+        screen=screen,
+        c3d_parameters=list(capture.meta.get("c3d_parameters") or []),
+        name=os.path.basename(path),
     ))
 
 

@@ -7,6 +7,18 @@
 #include "io/text_encoding.hpp"
 
 namespace mocaplabel::io {
+namespace {
+
+// The description after an entry's data: a length byte, then the text. A
+// file that ends or points elsewhere first simply has none.
+std::string description_at(const C3dBytes& bytes, std::size_t at, std::size_t next_entry) {
+  if (at >= next_entry || at >= bytes.size()) return {};
+  const std::size_t length = bytes.u8(at);
+  if (length == 0 || at + 1 + length > next_entry || at + 1 + length > bytes.size()) return {};
+  return trim(utf8_text({reinterpret_cast<const char*>(bytes.at(at + 1)), length}));
+}
+
+}  // namespace
 
 std::string upper(std::string s) {
   for (auto& ch : s) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
@@ -36,16 +48,21 @@ C3dParameters::C3dParameters(const C3dBytes& bytes, std::size_t start) : bytes_(
     const int id = bytes.i8(pos + 1);
     if (name_length == 0 || id == 0) break;  // the terminating entry
     bytes.need(pos + 2, static_cast<std::size_t>(name_length) + 2, "a parameter entry");
-    std::string name = upper(
-        trim(utf8_text({reinterpret_cast<const char*>(bytes.at(pos + 2)), static_cast<std::size_t>(name_length)})));
+    const std::string written =
+        trim(utf8_text({reinterpret_cast<const char*>(bytes.at(pos + 2)), static_cast<std::size_t>(name_length)}));
+    std::string name = upper(written);
     const std::size_t offset_at = pos + 2 + static_cast<std::size_t>(name_length);
     const std::uint16_t next = bytes.u16(offset_at);
     const std::size_t body = offset_at + 2;
+    // Where the next entry starts bounds this one's description (a last entry: the buffer's end).
+    const std::size_t next_entry = next == 0 ? bytes.size() : offset_at + next;
     if (id < 0) {
       group_names[-id] = name;
+      groups_.push_back({name, written, description_at(bytes, body, next_entry)});
     } else {
       Pending e{{}, id};
       e.p.name = name;
+      e.p.written_name = written;
       e.p.type = bytes.i8(body);
       // An error names the parameter, or where it starts when its name is blank.
       const std::string shown = name.empty() ? "(no name, at byte " + std::to_string(pos) + ")" : name;
@@ -62,7 +79,9 @@ C3dParameters::C3dParameters(const C3dBytes& bytes, std::size_t start) : bytes_(
       }
       e.p.offset = body + 2 + static_cast<std::size_t>(ndims);
       e.p.elements = elements;
-      bytes.need(e.p.offset, elements * static_cast<std::size_t>(std::abs(e.p.type)), "a parameter's data");
+      const std::size_t data_bytes = elements * static_cast<std::size_t>(std::abs(e.p.type));
+      bytes.need(e.p.offset, data_bytes, "a parameter's data");
+      e.p.description = description_at(bytes, e.p.offset + data_bytes, next_entry);
       pending.push_back(std::move(e));
     }
     if (next == 0) break;  // the last entry
@@ -71,8 +90,16 @@ C3dParameters::C3dParameters(const C3dBytes& bytes, std::size_t start) : bytes_(
   for (auto& e : pending) {
     auto g = group_names.find(e.group_id);
     e.p.group = g == group_names.end() ? std::string() : g->second;
+    for (const auto& group : groups_)
+      if (group.name == e.p.group) e.p.written_group = group.written_name;
     parameters_.push_back(std::move(e.p));
   }
+}
+
+std::string C3dParameters::group_description(const std::string& group) const {
+  for (const auto& g : groups_)
+    if (g.name == group) return g.description;
+  return {};
 }
 
 const C3dParameter* C3dParameters::find(const std::string& group, const std::string& name) const {

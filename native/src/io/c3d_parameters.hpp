@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "io/c3d_bytes.hpp"
@@ -19,6 +20,8 @@ struct C3dParameter {
   std::vector<int> dims;  // none for a scalar
   std::size_t offset = 0;  // of the first data byte in the buffer
   std::size_t elements = 0;  // product of dims (1 for a scalar)
+  std::string description;
+  std::string written_group, written_name;  // as the file spells them (lookups use the upper-case ones)
 };
 
 class C3dParameters {
@@ -28,6 +31,10 @@ class C3dParameters {
   C3dParameters(const C3dBytes& bytes, std::size_t start);
 
   const C3dParameter* find(const std::string& group, const std::string& name) const;
+  // Every parameter, in file order, and a group's description ("" when none).
+  const std::vector<C3dParameter>& all() const { return parameters_; }
+  std::string group_description(const std::string& group) const;
+  const C3dBytes& bytes() const { return bytes_; }
 
   // Element `index` as a number (int16 signed, bytes unsigned); empty when the
   // parameter is absent, too short or a string.
@@ -40,6 +47,10 @@ class C3dParameters {
  private:
   const C3dBytes& bytes_;
   std::vector<C3dParameter> parameters_;
+  struct Group {
+    std::string name, written_name, description;
+  };
+  std::vector<Group> groups_;
 };
 
 std::string upper(std::string s);

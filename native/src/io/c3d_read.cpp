@@ -7,6 +7,7 @@
 #include <string>
 
 #include "io/c3d_bytes.hpp"
+#include "io/c3d_carry.hpp"
 #include "io/c3d_parameters.hpp"
 #include "io/file_bytes.hpp"
 #include "mocaplabel/core/errors.hpp"
@@ -75,13 +76,31 @@ std::vector<std::string> labels_of(const C3dParameters& params, const char* base
   return out;
 }
 
-char up_axis_of(const C3dParameters& params) {
-  auto y = params.strings("POINT", "Y_SCREEN");
-  if (!y.empty()) {
-    std::string s = upper(y[0]);
-    if (s.find('Y') != std::string::npos) return 'Y';
+std::string screen_axis(const C3dParameters& params, const char* name) {
+  auto v = params.strings("POINT", name);
+  return v.empty() ? std::string() : upper(v[0]);
+}
+
+char up_axis_of(const std::string& y_screen) { return y_screen.find('Y') != std::string::npos ? 'Y' : 'Z'; }
+
+// The confidence our writer stores: analog channels 1..n hold the points'
+// confidence, one sample per frame (MOCAPLABEL:CONFIDENCE_CHANNELS = n, the
+// point count). Anything else, including other writers' analog data, is skipped.
+std::vector<float> confidence_of(const C3dBytes& bytes, const C3dParameters& params, const Capture& c,
+                                 std::size_t data_start, std::size_t frame_bytes, std::size_t word_size,
+                                 std::int64_t analog_words) {
+  const auto n = params.count(kOwnGroup, "CONFIDENCE_CHANNELS");
+  if (!n || *n != static_cast<double>(c.columns) || c.columns == 0 || word_size != 4 ||
+      analog_words < static_cast<std::int64_t>(c.columns))
+    return {};
+  std::vector<float> out(static_cast<std::size_t>(c.frames * c.columns));
+  const std::size_t analog_at = static_cast<std::size_t>(c.columns) * 4 * word_size;
+  for (Index f = 0; f < c.frames; ++f) {
+    const std::uint8_t* row = bytes.at(data_start + static_cast<std::size_t>(f) * frame_bytes + analog_at);
+    for (Index p = 0; p < c.columns; ++p)
+      out[static_cast<std::size_t>(f * c.columns + p)] = bytes.f32_unchecked(row + static_cast<std::size_t>(p) * 4);
   }
-  return 'Z';
+  return out;
 }
 
 }  // namespace
@@ -134,13 +153,16 @@ Capture read_c3d_bytes(const std::uint8_t* data, std::size_t size, const std::st
     c.labels.push_back("Point" + std::to_string(i + 1));
   c.descriptions = labels_of(params, "DESCRIPTIONS", static_cast<std::size_t>(c.columns));
   if (c.descriptions.size() != c.labels.size()) c.descriptions.clear();
-  c.up_axis = up_axis_of(params);
+  c.x_screen = screen_axis(params, "X_SCREEN");
+  c.y_screen = screen_axis(params, "Y_SCREEN");
+  c.up_axis = up_axis_of(c.y_screen);
+  c.c3d_parameters = carried_parameters(params, c.labels);
 
   const std::size_t samples = static_cast<std::size_t>(c.frames * c.columns);
   c.xyz.assign(samples * 3, std::numeric_limits<float>::quiet_NaN());
   c.residuals.assign(samples, -1.0f);
   const double coordinate_scale = (is_float ? 1.0 : scale) * unit;
-  const double residual_scale = std::fabs(scale);
+  const double residual_scale = std::fabs(scale) * unit;  // residuals in metres, like the points
   for (Index f = 0; f < c.frames; ++f) {
     const std::uint8_t* row = bytes.at(data_start + static_cast<std::size_t>(f) * frame_bytes);
     for (Index p = 0; p < c.columns; ++p) {
@@ -159,6 +181,7 @@ Capture read_c3d_bytes(const std::uint8_t* data, std::size_t size, const std::st
       c.residuals[s] = static_cast<float>(static_cast<double>(w & 0xffu) * residual_scale);
     }
   }
+  c.confidence = confidence_of(bytes, params, c, data_start, frame_bytes, word_size, analog);
   return c;
 }
 

@@ -16,6 +16,8 @@ void validate(const Capture& c) {
   if (c.xyz.size() != samples * 3) throw InvalidArgument("points must have shape (frames, columns, 3)");
   if (!c.residuals.empty() && c.residuals.size() != samples)
     throw InvalidArgument("residuals must be empty or have shape (frames, columns)");
+  if (!c.confidence.empty() && c.confidence.size() != samples)
+    throw InvalidArgument("confidence must be empty or have shape (frames, columns)");
   if (!is_sampling_rate(c.rate))
     throw InvalidArgument("the rate " + std::to_string(c.rate) + " Hz is not " + rate_rule());
   if (c.up_axis != 'Y' && c.up_axis != 'Z') throw InvalidArgument("the up axis must be 'Y' or 'Z'");

@@ -59,9 +59,12 @@ std::string trc_text(const Capture& c, const std::string& file_name) {
     for (Index m = 0; m < c.columns; ++m) {
       const float* q = &c.xyz[static_cast<std::size_t>((f * c.columns + m) * 3)];
       const bool present = std::isfinite(q[0]) && std::isfinite(q[1]) && std::isfinite(q[2]);
+      // A missing sample is NaN, as OpenSim writes it: an empty field at a
+      // row's end is dropped by OpenSim's reader, leaving the row short.
       for (int k = 0; k < 3; ++k) {
         out += '\t';
         if (present) append_coordinate(out, q[k], per_metre, unit);
+        else out += "NaN";
       }
     }
     out += '\n';
@@ -69,9 +72,10 @@ std::string trc_text(const Capture& c, const std::string& file_name) {
   return out;
 }
 
-void write_trc(const std::string& path, const Capture& capture) {
-  const auto slash = path.find_last_of("/\\");
-  const std::string text = trc_text(capture, slash == std::string::npos ? path : path.substr(slash + 1));
+void write_trc(const std::string& path, const Capture& capture, const std::string& file_name) {
+  const std::string& named = file_name.empty() ? path : file_name;
+  const auto slash = named.find_last_of("/\\");
+  const std::string text = trc_text(capture, slash == std::string::npos ? named : named.substr(slash + 1));
   write_file_bytes(path, text.data(), text.size());
 }
 
