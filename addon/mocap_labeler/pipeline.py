@@ -184,8 +184,10 @@ class LabelResult:
         """The labeled markers without the unlabeled leftovers (what Export writes)."""
         m = len(self.markers)
         residuals = None if self.labeled.residuals is None else self.labeled.residuals[:, :m]
+        confidence = None if self.labeled.confidence is None else self.labeled.confidence[:, :m]
         return dataclasses.replace(self.labeled, points=self.labeled.points[:, :m],
-                                   labels=list(self.labeled.labels[:m]), residuals=residuals)
+                                   labels=list(self.labeled.labels[:m]), residuals=residuals,
+                                   confidence=confidence)
 
 
 class LabelJob:
@@ -236,7 +238,7 @@ class LabelJob:
         result = self.result()
         name = name or self.take.name
         labeled = result.markers_only()
-        confidence = labeled.residuals if labeled.residuals is not None else \
+        confidence = labeled.confidence if labeled.confidence is not None else \
             labeled.present().astype(np.float32)
         confidence = np.clip(confidence, 0.0, 1.0).astype(np.float32)
         times = self.take.times

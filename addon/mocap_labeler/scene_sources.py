@@ -276,15 +276,15 @@ def _read_empties(empties, scene, name, fps):
         _evaluate_empties(scene, empties, plans, evaluated, times, points)
     info = SourceInfo(EMPTIES, name, [ob.name for ob in empties], list(empties), times, fps, evaluated)
     capture = _capture(points, [marker_label(ob) for ob in empties], times, fps, EMPTIES, name)
-    capture.residuals = _confidence_keys(empties, times, capture.present())
+    capture.confidence = _confidence_keys(empties, times, capture.present())
     return capture, info
 
 
 def _confidence_keys(empties, times, present):
-    """(F, C) residuals from the `confidence` keys labeled empties carry
-    (negative where a sample is missing, 0 where seen without a key), or None
-    when no column has them."""
-    residuals = np.where(present, 0.0, -1.0).astype(np.float32)
+    """(F, C) confidence from the `confidence` keys labeled empties carry
+    (0 where a sample is missing or seen without a key), or None when no
+    column has them."""
+    confidence = np.zeros(present.shape, np.float32)
     found = False
     for c, ob in enumerate(empties):
         fc = _fcurve_map(ob).get((f'["{PROP_CONFIDENCE}"]', 0))
@@ -294,9 +294,9 @@ def _confidence_keys(empties, times, present):
         rows = np.searchsorted(times, key_t - TIME_TOLERANCE)
         rows = np.clip(rows, 0, len(times) - 1)
         hit = (np.abs(times[rows] - key_t) <= TIME_TOLERANCE) & present[rows, c]
-        residuals[rows[hit], c] = values[hit]
+        confidence[rows[hit], c] = values[hit]
         found = True
-    return residuals if found else None
+    return confidence if found else None
 
 
 def _evaluate_empties(scene, empties, plans, evaluated, times, points):

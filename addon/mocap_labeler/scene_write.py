@@ -55,14 +55,14 @@ def write_labeled_empties(scene, labeled: Capture, confidence=None, times=None,
 
     confidence: (frames, columns) floats, keyed as `confidence` (constant
         interpolation) at the same times as the location; None takes the
-        capture's residuals (which carry confidence in labeled output), else 1.
+        capture's confidence, else 1.
     times: (frames,) scene frames of the capture rows; None maps the rate onto
         the scene's fps from its start frame.
     Returns the collection.
     """
     frames, columns = labeled.frames, labeled.columns
     if confidence is None:
-        confidence = labeled.residuals if labeled.residuals is not None else np.ones((frames, columns))
+        confidence = labeled.confidence if labeled.confidence is not None else np.ones((frames, columns))
     confidence = np.asarray(confidence, dtype=np.float32)
     if confidence.shape != (frames, columns):
         raise ValueError(f"confidence must have shape ({frames}, {columns}), not {confidence.shape}")

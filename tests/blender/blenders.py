@@ -113,7 +113,8 @@ def bpy_blender(version: str, python_version: str) -> Blender | None:
     venv = cache_dir() / f"bpy-{version}-cp{python_version.replace('.', '')}"
     if not python_envs.venv_ready(venv):
         print(f"bpy {version}: first use on this machine, installing it into {venv}", flush=True)
-    env_python = python_envs.ensure_venv(venv, python, (f"bpy=={version}", "pytest"))
+    # py-c3d: the reader io_anim_c3d bundles, for the tests that import a file we wrote as it does.
+    env_python = python_envs.ensure_venv(venv, python, (f"bpy=={version}", "pytest", "c3d"))
     return Blender(f"bpy {version}", python_version, str(env_python), is_module=True)
 
 

@@ -103,6 +103,63 @@ def test_io_anim_c3d_layered_takes_read_from_their_own_slots(shared_action):
         assert spans[2] > 2 * spans[1]
 
 
+def read_as_io_anim_c3d(path, max_residual_mm: float):
+    """(Y-up file points (F, C, 3) metres, NaN where dropped; labels): what io_anim_c3d keys from a
+    C3D, by its reader (py-c3d) and its Max. Residual rule (kept: 0 <= residual < the limit)."""
+    c3d = pytest.importorskip("c3d", reason="py-c3d (io_anim_c3d's reader) is not in this Blender's Python")
+    import warnings
+
+    with open(path, "rb") as handle, warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        reader = c3d.Reader(handle)
+        labels = [s.strip() for s in reader.point_labels][:reader.point_used]
+        data = np.array([points for _, points, _ in reader.read_frames(copy=True)])
+    residual = data[..., 3]
+    kept = (residual >= 0) & (residual < max_residual_mm)
+    return np.where(kept[..., None], data[..., :3] * 0.001, np.nan), labels
+
+
+@needs_layered_actions
+def test_a_labeled_c3d_we_wrote_imports_with_io_anim_c3ds_residual_filter_working(tmp_path):
+    # The labeled take with two markers of different segments exchanged for 20 frames: each sample's
+    # residual is its fit error, so io_anim_c3d's filter at 5 mm drops the exchanged samples and
+    # keeps every sample of the segments the exchange does not touch.
+    from mocap_labeler.mocaplabel import Capture, SkeletonModel, assemble, io, markerset_from_dict
+
+    markerset = markerset_from_dict(make_fixtures.markerset_dict())
+    model = SkeletonModel(markerset, make_fixtures.rest())
+    points = make_fixtures.truth()
+    frames, markers = points.shape[:2]
+    segments = list(markerset.marker_segments)
+    a = 0
+    b = next(m for m in range(markers) if segments[m] != segments[a])
+    labels = np.tile(np.arange(markers, dtype=np.int32), (frames, 1))
+    swapped = np.arange(60, 80)
+    labels[swapped, a], labels[swapped, b] = b, a
+
+    class Labeling:
+        confidence = np.ones((frames, markers), np.float32)
+        positions = np.zeros((0, markers, 3), np.float32)
+
+    Labeling.labels = labels
+    raw = Capture(y_up_file_points(points), [f"U{m}" for m in range(markers)], rate=FILE_RATE, up_axis="Y")
+    path = tmp_path / "labeled.c3d"
+    io.write_capture(str(path), assemble.labeled_capture(raw, model, Labeling))
+    file_points, file_labels = read_as_io_anim_c3d(path, max_residual_mm=5.0)
+    assert file_labels == list(markerset.marker_names)
+
+    bpy.ops.wm.read_homefile(use_empty=True)
+    scene = bpy.context.scene
+    scene.render.fps, scene.render.fps_base = SCENE_FPS, 1.0
+    ob, _ = import_like_io_anim_c3d("Labeled", file_points, file_labels)
+    cap, _ = capture_from_source(ob, scene)
+    seen = np.isfinite(cap.points).all(axis=-1)
+    assert not seen[np.ix_(swapped, [a, b])].any(), "the exchanged samples must be filtered out"
+    untouched = [m for m in range(markers) if segments[m] not in (segments[a], segments[b])]
+    assert seen[:, untouched].all(), "every right sample of the other segments stays"
+    assert_same_points(cap.points[:, untouched], points[:, untouched])
+
+
 @needs_layered_actions
 def test_labeled_output_is_layered_and_reads_back_after_a_save(tmp_path):
     scene, takes = io_anim_c3d_scene(shared_action=False)

@@ -90,8 +90,14 @@ def test_import_label_export_round_trip_in_the_files_axes(empty_scene, y_up_take
     assert seen.mean() > 0.9
     err = np.linalg.norm(labeled.points[seen] - truth[seen], axis=1)
     assert (err < 2e-3).mean() > 0.95, f"{(err < 2e-3).mean():.1%} of the exported samples are their marker's"
-    # Confidence travels as the residual of every written sample.
+    # Every written sample reads as measured, with its fit error: the right ones (this figure is
+    # rigid) within a few millimetres; every gap as missing. The confidence the Label run keyed
+    # travels beside them (in the file's analog channels).
     assert (labeled.residuals[seen] > 0).all() and (labeled.residuals[~seen] < 0).all()
+    right = seen & (np.linalg.norm(labeled.points - truth, axis=-1) < 2e-3)
+    assert (labeled.residuals[right] < 0.005).mean() > 0.99
+    assert labeled.confidence is not None
+    assert (labeled.confidence[seen] > 0).mean() > 0.9 and (labeled.confidence[~seen] == 0).all()
 
 
 def test_export_switches_extension_with_the_format():

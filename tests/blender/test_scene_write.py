@@ -236,5 +236,5 @@ def test_labeled_empties_read_back_with_exact_labels_and_confidence():
     back, info = capture_from_source(col, scene)
     order = [back.labels.index(label) for label in cap.labels]
     seen = cap.present()
-    np.testing.assert_allclose(back.residuals[:, order][seen], conf[seen], atol=1e-6)
-    assert (back.residuals[:, order][~seen] < 0).all()
+    np.testing.assert_allclose(back.confidence[:, order][seen], conf[seen], atol=1e-6)
+    assert (back.confidence[:, order][~seen] == 0).all()

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 import mocaplabel
-from mocaplabel.assemble import FILLED, MEASURED_FLOOR, MISSING, labeled_capture
+from mocaplabel.assemble import FILLED, MISSING, labeled_capture
+from mocaplabel.subject import RESIDUAL_FLOOR
 
 LEG = mocaplabel.MarkerSet("leg", ["pelvis", "thigh"], [-1, 0], ["P1", "P2", "T1"], [0, 0, 1])
 MODEL = mocaplabel.SkeletonModel(LEG, np.array([[0, 0, 1.0], [0.2, 0, 1.0], [0, 0, 0.6]]))
@@ -40,8 +41,11 @@ def test_marker_columns_follow_the_set_and_unlabeled_points_are_kept():
     # The ghost stays, in a column named after its input column, only where unlabeled.
     np.testing.assert_array_equal(out.present()[:, 3], [False, False, False, True])
     np.testing.assert_array_equal(out.points[3, 3], [5, 5, 5])
-    assert out.residuals[0, 1] == pytest.approx(0.8)
-    assert out.residuals[3, 3] == pytest.approx(MEASURED_FLOOR) and out.residuals[2, 0] == MISSING
+    # The confidence is its own array; residuals say measured (> 0), missing (-1), or
+    # an unlabeled point no body fits (infinite).
+    assert out.confidence[0, 1] == pytest.approx(0.8) and out.confidence[3, 3] == 0
+    assert out.residuals[0, 1] >= RESIDUAL_FLOOR and out.residuals[2, 0] == MISSING
+    assert out.residuals[3, 3] == np.inf
     # Nothing measured is lost.
     assert out.present().sum() == cap.present().sum()
 
@@ -56,6 +60,30 @@ def test_fill_interpolates_inside_and_uses_fitted_positions_outside():
     np.testing.assert_array_equal(out.points[3, 0], [0.5, 0.5, 0.5])  # P1 after its end
     assert out.residuals[3, 0] == FILLED
     assert (out.residuals[cap.present()[:, 0], 1] > 0).all()  # measured ones stay measured
+
+
+def test_the_residual_is_the_fit_error_a_wrong_label_shows_large():
+    # 40 frames of a pelvis moving rigidly: P1 and P2 0.2 m apart, noise 1 mm; in frame 20 the
+    # label P2 sits on a point 5 cm off where P2 is.
+    rng = np.random.default_rng(3)
+    frames = 40
+    pts = np.full((frames, 3, 3), np.nan, np.float32)
+    for f in range(frames):
+        shift = np.array([0.01 * f, 0, 0])
+        pts[f, 0] = [0.2, 0, 1.0] + shift + rng.normal(0, 0.001, 3)   # P2
+        pts[f, 1] = [0.0, 0, 0.6] + shift + rng.normal(0, 0.001, 3)   # T1
+        pts[f, 2] = [0.0, 0, 1.0] + shift + rng.normal(0, 0.001, 3)   # P1
+    pts[20, 0] += [0.05, 0, 0]
+    cap = mocaplabel.Capture(pts, ["a", "b", "c"], rate=100.0)
+    labels = np.tile(np.array([1, 2, 0], np.int32), (frames, 1))
+    lab = SimpleNamespace(labels=labels, confidence=np.full((frames, 3), 0.9, np.float32),
+                          positions=np.zeros((0, 3, 3), np.float32))
+    out = labeled_capture(cap, MODEL, lab)
+    right = np.delete(out.residuals[:, 1], 20)
+    assert right.max() < 0.005 and (right >= RESIDUAL_FLOOR).all()
+    assert out.residuals[20, 1] > 0.04
+    # T1 has no partner on its segment: its error is across the hip, still a distance in metres.
+    assert np.isfinite(out.residuals[:, 2]).all() and (out.residuals[:, 2] > 0).all()
 
 
 def test_two_points_with_one_label_keep_the_surer_one():

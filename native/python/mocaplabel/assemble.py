@@ -5,11 +5,15 @@ the input point given that label in each frame, then one column per input
 column that kept unlabeled points (with the input's name), so nothing measured
 is lost.
 
-Residuals say where each sample comes from (the convention the C3D writer
-stores): -1 missing; 0 filled (never measured: interpolated or taken from the
-labeler's fitted positions); > 0 measured, equal to the label confidence
-(at least MEASURED_FLOOR, so a measured sample never reads as filled). The
-unlabeled columns' measured samples carry MEASURED_FLOOR.
+Residuals are what every C3D reader takes them for, in metres: -1 missing; 0
+filled (never measured: interpolated or taken from the labeler's fitted
+positions); > 0 measured, the sample's fit error: how far the labeled body
+(the subject as the labeled take calibrates it, mocaplabel.subject) puts the
+point from where it is, at least 0.01 mm (subject.RESIDUAL_FLOOR) so that a measured sample never
+reads as filled. A sample whose segment and neighbours are unseen in its frame
+takes its marker's median fit error; the unlabeled columns' samples, which no
+body fits, are infinite (a C3D stores the largest residual it can). The label
+confidence is the capture's `confidence` (0 where filled or unlabeled).
 """
 
 from __future__ import annotations
@@ -17,10 +21,12 @@ from __future__ import annotations
 import numpy as np
 
 from .capture import Capture
+from .subject import fit_residuals, measure_subject
 
-MEASURED_FLOOR = 0.01
+MEASURED = 1.0  # while assembling: a measured sample, its fit error not yet known
 FILLED = 0.0
 MISSING = -1.0
+UNFITTED = np.inf
 
 
 def labeled_capture(capture: Capture, model, labeling, fill: bool = False) -> Capture:
@@ -50,6 +56,7 @@ def labeled_capture(capture: Capture, model, labeling, fill: bool = False) -> Ca
     points = np.full((frames, markers, 3), np.nan, np.float32)
     residuals = np.full((frames, markers), MISSING, np.float32)
     best = np.full((frames, markers), -np.inf, np.float32)
+    marker_confidence = np.zeros((frames, markers), np.float32)
     taken = np.zeros((frames, columns), bool)
     # Column by column, a later slot wins a marker only with a higher confidence;
     # the loser stays an unlabeled point.
@@ -65,23 +72,30 @@ def labeled_capture(capture: Capture, model, labeling, fill: bool = False) -> Ca
             taken[f[previous], loser_cols] = False
         points[f, m] = capture.points[f, c]
         best[f, m] = confidence[f, c]
-        residuals[f, m] = np.maximum(confidence[f, c], MEASURED_FLOOR)
+        marker_confidence[f, m] = confidence[f, c]
+        residuals[f, m] = MEASURED
         taken[f, c] = True
 
+    measured = residuals > 0
+    marker_points = np.where(measured[..., None], points, np.nan)
+    subject = measure_subject(model, marker_points, np.where(measured, np.arange(markers), -1))
+    residuals[measured] = fit_residuals(names, marker_points, subject)[measured]
     if fill:
         _fill(points, residuals, labeling)
 
     out_points = [points]
     out_residuals = [residuals]
+    out_confidence = [marker_confidence]
     out_names = list(names)
     used = set(names)
     leftover = present & ~taken
     for c in np.flatnonzero(leftover.any(axis=0)):
         column = np.full((frames, 1, 3), np.nan, np.float32)
         column[leftover[:, c], 0] = capture.points[leftover[:, c], c]
-        res = np.where(leftover[:, c], MEASURED_FLOOR, MISSING).astype(np.float32)[:, None]
+        res = np.where(leftover[:, c], UNFITTED, MISSING).astype(np.float32)[:, None]
         out_points.append(column)
         out_residuals.append(res)
+        out_confidence.append(np.zeros((frames, 1), np.float32))
         out_names.append(_unique(capture.labels[c], used))
     meta = {**capture.meta, "labeled_markers": markers, "unlabeled_columns": len(out_names) - markers}
     return Capture(
@@ -92,6 +106,7 @@ def labeled_capture(capture: Capture, model, labeling, fill: bool = False) -> Ca
         residuals=np.concatenate(out_residuals, axis=1),
         up_axis=capture.up_axis,
         meta=meta,
+        confidence=np.concatenate(out_confidence, axis=1),
     )
 
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 
 import numpy as np
 
@@ -24,6 +25,8 @@ MIN_FRAMES = 10
 # A segment is reported as differing from the subject's size beyond this share (soft tissue and
 # marker placement vary by about that much between sessions of one subject).
 SEGMENT_DIFFERS = 0.02
+# The least fit error of a measured sample, metres: never 0, which means "filled".
+RESIDUAL_FLOOR = 1e-5
 # Share of the frames a distance's spread covers: the rest are the joint at its extremes (across
 # a joint) or a stray label.
 SPREAD_SHARE = 0.75
@@ -82,6 +85,13 @@ class SubjectMeasure:
             return text + "; segments furthest from it: " + ", ".join(f"{n} {s:.3f}" for n, s in furthest)
         return text + f"; every segment within {100 * SEGMENT_DIFFERS:g} % of it"
 
+    @classmethod
+    def from_dict(cls, data: dict) -> "SubjectMeasure":
+        """The measure as_dict wrote (null read as NaN)."""
+        fields = {f.name for f in dataclasses.fields(Distance)}
+        return cls([Distance(**{k: math.nan if v is None else v for k, v in d.items() if k in fields})
+                    for d in data.get("distances", [])])
+
     def as_dict(self) -> dict:
         """The measure as plain JSON-ready data (NaN written as null)."""
         return {
@@ -127,6 +137,52 @@ def measure_subject(model, points: np.ndarray, labels: np.ndarray) -> SubjectMea
             marker=names[a], to=names[b], segment=segment_names[segment_of[a]], rigid=segment_of[a] == segment_of[b],
             template=float(np.linalg.norm(rest[a] - rest[b])), measured=measured, spread=spread, frames=int(d.size)))
     return SubjectMeasure(distances)
+
+
+def fit_residuals(names, marker_points: np.ndarray, measure: SubjectMeasure) -> np.ndarray:
+    """How far each sample is from where the calibrated subject puts it: a fit error, metres.
+
+    names: the marker of each column of marker_points (frames, columns, 3) metres, NaN where a
+        marker is not seen. measure: the subject (measure_subject of the labeled take).
+    For a sample, the median over the other markers of its segment seen in that frame of how far
+    its distance to each is from the subject's calibrated length (a rigid segment's markers keep
+    their distances, so a right label is off by the noise and the skin's slide, a wrong one by the
+    segments' difference; the median keeps one wrong neighbour of three or more from making a
+    right label look wrong); where none is seen, the same over its neighbours across a joint (the
+    template's tree), which vary with the joint's angle; where neither, its marker's median fit
+    error (the take's when the marker has none); at least RESIDUAL_FLOOR, so that a measured sample
+    never reads as filled. NaN where the sample is missing.
+    """
+    points = np.asarray(marker_points, dtype=np.float64)
+    frames, columns = points.shape[:2]
+    index = {name: i for i, name in enumerate(names)}
+    # Per column, the deviations from each partner: [rigid partners, partners across a joint].
+    deviations = [([], []) for _ in range(columns)]
+    for d in measure.distances:
+        if not math.isfinite(d.measured) or d.marker not in index or d.to not in index:
+            continue
+        a, b = index[d.marker], index[d.to]
+        off = np.abs(np.linalg.norm(points[:, a] - points[:, b], axis=1) - d.measured)
+        for m in (a, b):
+            deviations[m][0 if d.rigid else 1].append(off)
+    errors = np.full((frames, columns), np.nan)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # a frame with no partner seen: NaN
+        for m, kinds in enumerate(deviations):
+            for kind in reversed(kinds):  # the rigid partners' where they are seen
+                if kind:
+                    median = np.nanmedian(np.array(kind), axis=0)
+                    errors[:, m] = np.where(np.isfinite(median), median, errors[:, m])
+    seen = np.isfinite(points).all(axis=2)
+    unknown = seen & ~np.isfinite(errors)
+    if unknown.any():
+        known = np.where(seen & np.isfinite(errors), errors, np.nan)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # a marker never fitted: its median is NaN
+            per_marker = np.nanmedian(known, axis=0)
+        overall = np.nanmedian(known) if np.isfinite(known).any() else RESIDUAL_FLOOR
+        errors = np.where(unknown, np.where(np.isfinite(per_marker), per_marker, overall)[None, :], errors)
+    return np.where(seen, np.maximum(errors, RESIDUAL_FLOOR), np.nan)
 
 
 def _median(values) -> float:
