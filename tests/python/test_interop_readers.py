@@ -257,7 +257,7 @@ def test_a_converted_c3d_reads_as_its_source(written, name, reader):
     # Residuals keep their meaning: missing -1, filled 0, measured > 0 (within the written step).
     # ezc3d takes the residual from the other byte of the word than the C3D manual, py-c3d and
     # io_anim_c3d do (its residual is their camera mask): with it, only "missing" is compared.
-    step = np.abs(ezc3d_scale(w.converted))
+    step = abs(point_scale(w.converted))
     np.testing.assert_array_equal(out.residuals < 0, src.residuals < 0)
     if w.source.suffix == ".c3d" and reader == "py-c3d":
         np.testing.assert_array_equal(out.residuals == 0, src.residuals == 0)
@@ -265,8 +265,9 @@ def test_a_converted_c3d_reads_as_its_source(written, name, reader):
         assert np.all(np.abs(out.residuals[measured] - np.minimum(src.residuals[measured], 255 * step)) <= step)
 
 
-def ezc3d_scale(path) -> float:
-    return float(ezc3d.c3d(str(path))["parameters"]["POINT"]["SCALE"]["value"][0])
+def point_scale(path) -> float:
+    with open(path, "rb") as handle:
+        return float(c3d.Reader(handle).point_scale)
 
 
 @pytest.mark.parametrize("reader", EVENT_READERS)
