@@ -141,11 +141,11 @@ void def_writer(py::module_& m, const char* name, Writer write, const char* doc)
       [write](const std::string& path, const FloatArray& points, std::vector<std::string> labels, double rate,
               std::int64_t first_frame, const py::object& residuals, const std::string& up_axis, std::string units,
               std::vector<std::string> descriptions, const py::object& confidence,
-              std::pair<std::string, std::string> screen, const py::list& c3d_parameters, std::string name) {
+              std::pair<std::string, std::string> screen, const py::list& c3d_parameters, std::string file_name) {
         io::Capture c = from_args(points, std::move(labels), rate, first_frame, residuals, up_axis, std::move(units),
                                   std::move(descriptions), confidence, std::move(screen), c3d_parameters);
         py::gil_scoped_release release;
-        write(path, c, name);
+        write(path, c, file_name);
       },
       py::arg("path"), py::arg("points"), py::arg("labels"), py::arg("rate"), py::arg("first_frame") = 1,
       py::arg("residuals") = py::none(), py::arg("up_axis") = "Z", py::arg("units") = "mm",
