@@ -65,6 +65,37 @@ TEST(RobustInitialisation, LabelsAnyHeadingPlaceAndSize) {
   }
 }
 
+// Lying on the back or the side, head down, in a cartwheel: whatever way up
+// the body is, the start lays the template along it (up is only the first
+// axis it tries).
+TEST(RobustInitialisation, LabelsABodyInAnyOrientation) {
+  const SkeletonModel model = figure();
+  const BodyModel body(model);
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 0.002);
+  std::vector<Eigen::Matrix3d> turns{
+      Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitX()).toRotationMatrix(),  // on the back
+      Eigen::AngleAxisd(-kPi / 2, Eigen::Vector3d::UnitX()).toRotationMatrix(),  // on the front
+      Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX()).toRotationMatrix(),  // head down
+      Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitY()).toRotationMatrix()};  // on the side
+  for (int trial = 0; trial < 8; ++trial) {  // and at random
+    Eigen::Quaterniond q(noise(rng), noise(rng), noise(rng), noise(rng));
+    turns.push_back(q.normalized().toRotationMatrix());
+  }
+  for (size_t k = 0; k < turns.size(); ++k) {
+    const Eigen::Matrix3d r = Eigen::AngleAxisd(2.0 * kPi * u(rng), up).toRotationMatrix() * turns[k];
+    Eigen::MatrixX3d points(19, 3);
+    for (int i = 0; i < 19; ++i)
+      points.row(i) = (r * model.rest().row(i).transpose()).transpose() + Eigen::RowVector3d(1.0, -2.0, 0.4) +
+                      Eigen::RowVector3d(noise(rng), noise(rng), noise(rng));
+    const InitResult res = initialise_frame(body, points, up, 0.05 * body.height());
+    for (int m = 0; m < 19; ++m) EXPECT_EQ(res.point_of_marker[static_cast<size_t>(m)], m) << "turn " << k;
+    EXPECT_NEAR(res.scale, 1.0, 0.05) << "turn " << k;
+  }
+}
+
 // A reflection metres off the body (a light, a shiny wall) must not size or
 // place the template: it would take the extent and the centre with it.
 TEST(RobustInitialisation, AFarReflectionNeitherSizesNorPlacesTheBody) {

@@ -5,6 +5,7 @@
 #include <limits>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include "robust/assignment.hpp"
@@ -409,6 +410,26 @@ double search_yaw(const Eigen::MatrixX3d& upright_template, const Eigen::MatrixX
   return best_yaw;
 }
 
+// Where the body's long axis may lie: along the take's up (a body standing,
+// walking, jumping) or along one of the principal axes of its points (a body
+// lying, rolling, upside down or in a cartwheel lies along one of them). Axes
+// within kSameAxisDegrees of one already listed are not tried again.
+constexpr double kSameAxisDegrees = 20.0;
+std::vector<Eigen::Vector3d> long_axis_candidates(const Eigen::MatrixX3d& near, const Eigen::Vector3d& up) {
+  std::vector<Eigen::Vector3d> axes{up.normalized()};
+  if (near.rows() < 3) return axes;
+  const Eigen::MatrixX3d centred = near.rowwise() - near.colwise().mean();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(centred.transpose() * centred);
+  const double same = std::cos(kSameAxisDegrees * kPi / 180.0);
+  for (int k = 2; k >= 0; --k) {
+    const Eigen::Vector3d v = eig.eigenvectors().col(k).normalized();
+    bool known = false;
+    for (const auto& a : axes) known = known || std::abs(v.dot(a)) > same;
+    if (!known) axes.push_back(v);
+  }
+  return axes;
+}
+
 InitResult initialise_frame(const BodyModel& body, const Eigen::MatrixX3d& points, const Eigen::Vector3d& up,
                             double gate) {
   InitResult out;
@@ -428,25 +449,30 @@ InitResult initialise_frame(const BodyModel& body, const Eigen::MatrixX3d& point
   // Size and place from the body's points only: a reflection metres away
   // would stretch the extent and pull the centre off the body.
   const Eigen::MatrixX3d near = body_points(points, up, body.height());
-  const Eigen::VectorXd heights = near * up;
-  const double extent = heights.maxCoeff() - heights.minCoeff();
-  const double scale = std::clamp(extent / body.height(), 0.5, 2.0);
   const Eigen::Vector3d centre = near.colwise().mean().transpose();
 
-  // The template's long axis is vertical but its sign is unknown: try both.
-  double best = 2.0;
+  // The template's long axis along each candidate axis, both ways round, sized
+  // by the points' extent along it and turned about it: the lowest cost wins,
+  // whatever way up the body is.
+  double best = 2.0, scale = 1.0;  // scale: by the winning axis's extent
   RigidTransform whole;
-  for (double sign : {1.0, -1.0}) {
-    const Eigen::Matrix3d upright = Eigen::Quaterniond::FromTwoVectors(sign * body.long_axis(), up).toRotationMatrix();
-    for (double s : {scale * 0.95, scale * 1.05}) {
-      const Eigen::MatrixX3d shape = s * (centred * upright.transpose());
-      double c = 1.0;
-      const double yaw = search_yaw(shape, points, up, coarse_gate * s, &c);
-      if (c < best) {
-        best = c;
-        whole.rotation = Eigen::AngleAxisd(yaw, up).toRotationMatrix() * upright;
-        whole.scale = s;
-        whole.translation = centre - s * (whole.rotation * rest_mean.transpose());
+  for (const Eigen::Vector3d& axis : long_axis_candidates(near, up)) {
+    const Eigen::VectorXd along = near * axis;
+    const double extent_scale = std::clamp((along.maxCoeff() - along.minCoeff()) / body.height(), 0.5, 2.0);
+    for (double sign : {1.0, -1.0}) {
+      const Eigen::Matrix3d aligned =
+          Eigen::Quaterniond::FromTwoVectors(sign * body.long_axis(), axis).toRotationMatrix();
+      for (double s : {extent_scale * 0.95, extent_scale * 1.05}) {
+        const Eigen::MatrixX3d shape = s * (centred * aligned.transpose());
+        double c = 1.0;
+        const double turn = search_yaw(shape, points, axis, coarse_gate * s, &c);
+        if (c < best) {
+          best = c;
+          whole.rotation = Eigen::AngleAxisd(turn, axis).toRotationMatrix() * aligned;
+          whole.scale = s;
+          whole.translation = centre - s * (whole.rotation * rest_mean.transpose());
+          scale = extent_scale;
+        }
       }
     }
   }

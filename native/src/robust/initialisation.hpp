@@ -1,8 +1,9 @@
-// Finding the body in one frame without any history: the template is turned
-// upright (known up axis), scaled to the points' vertical extent, searched
-// over yaw on the full circle by optimal-assignment cost, then refined
-// segment by segment (articulated ICP), so no T-pose, facing direction or
-// place in the volume is assumed.
+// Finding the body in one frame without any history: the template's long axis
+// is laid along the take's up and along each principal axis of the frame's
+// points (both ways round), scaled to the points' extent along it, searched
+// over the full circle about it by optimal-assignment cost, then refined
+// segment by segment (articulated ICP), so no T-pose, facing direction,
+// orientation (standing, lying, upside down) or place in the volume is assumed.
 #pragma once
 
 #include <vector>
@@ -29,14 +30,16 @@ struct InitResult {
 double labels_structure_cost(const BodyModel& body, const FramePoints& fp, const std::int32_t* row,
                              const Eigen::MatrixX3d& pred, double gate);
 
-// points: the frame's present points (n x 3); up: unit vertical of the take.
+// points: the frame's present points (n x 3); up: unit vertical of the take
+// (one of the axes tried, the first).
 // gate: residual (metres, at template scale) beyond which a point is not
 // taken as a marker. Returns cost 1 and nothing assigned when n < 3.
 InitResult initialise_frame(const BodyModel& body, const Eigen::MatrixX3d& points, const Eigen::Vector3d& up,
                             double gate);
 
-// The best of a coarse yaw grid then a refinement, for a rigid template:
-// exposed for tests. Returns yaw (radians, about `up`) and writes its cost.
+// The best of a coarse grid of turns about `up` (any unit axis) then a
+// refinement, for a rigid template: exposed for tests. Returns the turn
+// (radians, about `up`) and writes its cost.
 double search_yaw(const Eigen::MatrixX3d& upright_template, const Eigen::MatrixX3d& points, const Eigen::Vector3d& up,
                   double gate, double* cost);
 
