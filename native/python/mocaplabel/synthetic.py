@@ -29,11 +29,19 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import motions as motion_keys
 from ._core import MarkerSet, SkeletonModel
 from .capture import Capture
 from .markerset import markerset_from_dict
 
 MARKER_SETS = ("full", "paper")
+MOTIONS = ("walk",) + motion_keys.MOTIONS  # "walk": walking and waving; the rest: mocaplabel.motions
+# A build (make_take's `build`) varies the figure as subjects differ: its height, each limb's length
+# and every marker's place on its segment.
+BUILD_HEIGHTS = (1.5, 1.95)  # metres
+BUILD_LIMB_SPREAD = 0.08     # each segment's length within this share of the standard figure's
+BUILD_MARKER_MOVES = (0.01, 0.03)  # metres a marker sits off its standard place
+STANDARD_HEIGHT = 1.75
 BLEND_S = 0.6        # seconds from T-pose to full walking amplitude
 WALK_SPEED = 1.25    # metres per second at scale 1
 STRIDE_HZ = 0.9      # gait cycles per second
@@ -201,8 +209,10 @@ def make_take(
     scale: float = 1.0,
     yaw: float = 0.0,
     offset=(0.0, 0.0, 0.0),
+    motion: str = "walk",
+    build: int | None = None,
 ) -> SyntheticTake:
-    """Generates a take: T-pose for ``tpose_frames`` frames, then walking and waving.
+    """Generates a take: T-pose for ``tpose_frames`` frames, then ``motion``.
 
     rate: frames per second (the motion is defined in seconds, so a higher
         rate samples the same motion more densely).
@@ -213,6 +223,12 @@ def make_take(
     yaw: facing direction in degrees, counter-clockwise seen from above; 0
         faces +Y, 90 faces -X.
     offset: (x, y, z) metres added to every position (where the take starts).
+    motion: "walk" (walking and waving), or one of mocaplabel.motions.MOTIONS (floor work, rolls,
+        a cartwheel, a spinning jump, kneeling, a handstand, a fight, leaving the volume); the
+        truth is NaN while the body is out of the volume.
+    build: None for the standard figure, or a seed of another subject: height 1.5-1.95 m, each
+        limb's length within 8 % of the standard's, every marker 1-3 cm off its standard place
+        (the model is that subject's T-pose).
     """
     if frames < 1:
         raise ValueError("frames must be at least 1")
@@ -224,26 +240,74 @@ def make_take(
     offset = np.asarray(offset, dtype=np.float64)
     if offset.shape != (3,) or not np.isfinite(offset).all():
         raise ValueError("offset must be three finite numbers")
+    if motion not in MOTIONS:
+        raise ValueError(f"unknown motion '{motion}' (choose from {', '.join(MOTIONS)})")
     rows = _marker_rows(markers)
     markerset = markerset_from_dict(marker_set_dict(markers))
-
-    rotations, origins = _pose(frames, rate, tpose_frames, scale, np.random.default_rng(seed))
     seg_of = np.array([_SEGMENT_INDEX[seg] for _, seg, _ in rows])
+    joints = np.array([j for _, _, j in _SEGMENTS]) * scale
     rest = np.array([pos for _, _, pos in rows]) * scale
-    truth = _place(rotations, origins, seg_of, rest, scale)
+    if build is not None:
+        joints, rest = _build(joints, rest, seg_of, np.random.default_rng(build))
 
-    # Keep the lowest sole point on the floor: a rigid vertical shift per frame.
+    rng = np.random.default_rng(seed)
+    if motion == "walk":
+        rotations, origins = _pose(frames, rate, tpose_frames, scale, rng, joints)
+        hidden, lift = np.zeros(frames, bool), np.zeros(frames)
+    else:
+        rotations, origins, hidden, lift = _key_pose(frames, rate, tpose_frames, scale, rng, joints, motion)
+    truth = _place(rotations, origins, seg_of, rest, joints)
+
+    # Keep the lowest sole point on the floor: a rigid vertical shift per frame. Beyond gait the
+    # body rests on whatever is lowest (knees, hands, back: a marker), off it by the lift.
     sole_seg = np.array([_SEGMENT_INDEX[seg] for seg, _ in _SOLE_POINTS])
-    soles = _place(rotations, origins, sole_seg, np.array([p for _, p in _SOLE_POINTS]) * scale, scale)
-    truth[:, :, 2] += (SOLE_Z - soles[:, :, 2].min(axis=1))[:, None]
+    soles = _place(rotations, origins, sole_seg, _sole_rest(joints, sole_seg, scale), joints)
+    lowest = soles[:, :, 2].min(axis=1)
+    if motion != "walk":
+        lowest = np.minimum(lowest, truth[:, :, 2].min(axis=1))
+    truth[:, :, 2] += (SOLE_Z + lift - lowest)[:, None]
+    truth[hidden] = np.nan
 
     c, s = np.cos(np.radians(yaw)), np.sin(np.radians(yaw))
     heading = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
     truth = truth @ heading.T + offset
     meta = {"source": "synthetic", "markers": markers, "seed": seed, "scale": scale, "yaw": yaw,
-            "offset": offset.tolist(), "tpose_frames": tpose_frames}
+            "offset": offset.tolist(), "tpose_frames": tpose_frames, "motion": motion, "build": build}
+    # The T-pose's soles on the floor, as the take's first frames stand.
+    rest = rest.copy()
+    rest[:, 2] -= _sole_rest(joints, sole_seg, scale)[:, 2].min() - SOLE_Z
     return SyntheticTake(markerset, SkeletonModel(markerset, rest), truth.astype(np.float32), float(rate),
                          int(min(tpose_frames, frames)), meta=meta)
+
+
+def _sole_rest(joints, sole_seg, scale) -> np.ndarray:
+    """The sole points in the T-pose of a figure with these joints: under its ankles."""
+    standard = np.array([j for _, _, j in _SEGMENTS]) * scale
+    sole = np.array([p for _, p in _SOLE_POINTS]) * scale
+    return sole - standard[sole_seg] + joints[sole_seg]
+
+
+def _build(joints, rest, seg_of, rng):
+    """Another subject: the standard figure's joints and markers at another height, each segment
+    longer or shorter (left and right alike), each marker moved a little on its segment."""
+    height = rng.uniform(*BUILD_HEIGHTS) / STANDARD_HEIGHT
+    length = {}
+    for name, _, _ in _SEGMENTS:
+        part = name.split("_")[0]
+        if part not in length:
+            length[part] = 1.0 + BUILD_LIMB_SPREAD * rng.uniform(-1.0, 1.0)
+    factor = np.array([length[name.split("_")[0]] for name, _, _ in _SEGMENTS])
+    built = np.empty_like(joints)
+    for i, (name, parent, _) in enumerate(_SEGMENTS):
+        if parent is None:
+            built[i] = joints[i]
+        else:
+            j = _SEGMENT_INDEX[parent]
+            built[i] = built[j] + factor[j] * (joints[i] - joints[j])
+    moves = rng.normal(size=rest.shape)
+    moves *= (rng.uniform(*BUILD_MARKER_MOVES, size=len(rest)) / np.linalg.norm(moves, axis=1))[:, None]
+    markers = built[seg_of] + factor[seg_of][:, None] * (rest - joints[seg_of]) + moves
+    return built * height, markers * height  # about the floor under the origin
 
 
 def _check_scale(scale: float) -> None:
@@ -251,9 +315,9 @@ def _check_scale(scale: float) -> None:
         raise ValueError("scale must be a positive number")
 
 
-def _place(rotations, origins, seg_of, rest, scale) -> np.ndarray:
-    """World positions (frames, n, 3) of points rigidly attached to segments."""
-    joints = np.array([j for _, _, j in _SEGMENTS]) * scale
+def _place(rotations, origins, seg_of, rest, joints) -> np.ndarray:
+    """World positions (frames, n, 3) of points rigidly attached to segments (rest: their T-pose
+    positions; joints: the segments' origins in the T-pose)."""
     local = rest - joints[seg_of]                               # offsets in the segment frame
     return np.einsum("fnij,nj->fni", rotations[:, seg_of], local) + origins[:, seg_of]
 
@@ -273,7 +337,7 @@ def _rz(a):
     return np.stack([np.stack([c, -s, z], -1), np.stack([s, c, z], -1), np.stack([z, z, o], -1)], -2)
 
 
-def _pose(frames, rate, tpose_frames, scale, rng):
+def _pose(frames, rate, tpose_frames, scale, rng, joints):
     """World rotation (frames, segments, 3, 3) and origin (frames, segments, 3) of every segment.
 
     Angles are in radians about the figure's axes: X (lateral) flexes,
@@ -315,12 +379,37 @@ def _pose(frames, rate, tpose_frames, scale, rng):
     local["head"] = _rz(w * 0.3 * np.sin(2.0 * np.pi * 0.23 * t_walk + p[4])) @ _rx(
         w * 0.12 * np.sin(2.0 * np.pi * 0.37 * t_walk + p[5]))
 
-    joints = np.array([j for _, _, j in _SEGMENTS]) * scale
+    bob = 0.01 * scale * w * np.cos(2 * phase)
+    root = joints[0] + np.stack([np.zeros(frames), WALK_SPEED * scale * walked, bob], -1)
+    return _compose(local, root, joints)
+
+
+def _key_pose(frames, rate, tpose_frames, scale, rng, joints, motion):
+    """Rotations and origins as _pose gives them, for a motion of mocaplabel.motions, and the
+    frames the body is out of the volume and its lift off the floor."""
+    t = np.arange(frames) / rate - tpose_frames / rate
+    track = motion_keys.sample(motion_keys.keys(motion, rng), t)
+    # Out of the T-pose over BLEND_S into the motion's first key: the T-pose is every angle 0.
+    x = np.clip(t / BLEND_S, 0.0, 1.0)
+    w = np.where(t < 0, 0.0, x * x * (3.0 - 2.0 * x))[:, None]
+    local = {}
+    for name in motion_keys.JOINTS:
+        a = track.angles[name] * w
+        local[name] = _rx(a[:, 0]) @ _ry(a[:, 1]) @ _rz(a[:, 2])
+    turn = track.turn * w
+    local["pelvis"] = _rz(turn[:, 0]) @ _rx(turn[:, 1]) @ _ry(turn[:, 2]) @ _rz(turn[:, 3])
+    root = joints[0] + np.concatenate([track.at * scale, np.zeros((frames, 1))], axis=1)
+    rotations, origins = _compose(local, root, joints)
+    return rotations, origins, track.hidden & (t >= 0), track.lift * scale * w[:, 0]
+
+
+def _compose(local, root, joints):
+    """Each segment's world rotation and origin from its rotation in its parent (local) and the
+    root's position, down the tree."""
+    frames = len(root)
     n_seg = len(_SEGMENTS)
     rotations = np.empty((frames, n_seg, 3, 3))
     origins = np.empty((frames, n_seg, 3))
-    bob = 0.01 * scale * w * np.cos(2 * phase)
-    root = joints[0] + np.stack([np.zeros(frames), WALK_SPEED * scale * walked, bob], -1)
     for i, (name, parent, _) in enumerate(_SEGMENTS):
         if parent is None:
             rotations[:, i] = local[name]
