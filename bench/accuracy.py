@@ -80,6 +80,14 @@ takes are short (133-600 frames): none is subsampled but by "halfrate".
 Last, unless --no-synthetic: the synthetic figure (a 5-minute 120 Hz walk with waving arms) in
 scenario "all", its own T-pose as the template, robust only: it needs no data folder.
 
+--sets motions: the synthetic figure's motions beyond gait (mocaplabel.motions: floor work, a
+forward roll, a cartwheel, a spinning jump, kneeling, a handstand, a fight with 10 m/s hands, leaving
+the volume for 1-10 s), 3000 frames at 120 Hz each, every scenario asked for, robust only, in a
+subject of its own build (height, limb lengths and marker places drawn per motion); templates:
+"T-pose" (that subject's) and "other T-pose" (another build's). Targets: 99.5 % with the own T-pose
+in every scenario, 99 % with the other (up to 5 % gaps). The summary adds the slowest take's
+frames per second. Written to its own section of bench/RESULTS.md.
+
 --param KEY=VALUE (repeatable) sets a parameter of the robust method, e.g. chain_check=false to
 see what a stage is worth (docs/labeling.md lists the stages and their switches).
 
@@ -172,6 +180,9 @@ C3D_TAKES = [
 ]
 SEED = 2026
 SYNTHETIC = "synthetic 5 min 120Hz"
+MOTION_FRAMES, MOTION_RATE = 3000, 120.0
+MOTION_ARM = ["upperarm_l", "forearm_l"]  # the synthetic figure's left arm, gone in "arm"
+MOTION_KINDS = ["T-pose", "other T-pose"]
 MARKDOWN = False  # --markdown: rows as a markdown table, notes after it
 NOTES: list[str] = []
 RESULTS: list[dict] = []  # every printed row, for --matrix and the summary
@@ -182,12 +193,17 @@ ROBUST_PARAMS: dict[str, str] = {}  # --param: the robust method's parameters (e
 TARGET_OWN, TARGET_OWN_GAPS20, TARGET_OTHER = 0.999, 0.995, 0.995
 TARGET_GHOSTS, TARGET_BACK = 0.005, 0.99
 NOT_JUDGED_OTHER = ("gaps10", "gaps20")  # another template: judged up to 5 % gaps
+TARGET_MOTION_OTHER = 0.99  # motions beyond gait from another build's T-pose
 
 
 def target_markers(kind, scenario):
     """The least share of marker samples right a robust cell must reach, None if not judged."""
     if kind == "own":
         return TARGET_OWN_GAPS20 if scenario == "gaps20" else TARGET_OWN
+    if kind == "T-pose":  # the synthetic figure's own: every scenario
+        return TARGET_OTHER
+    if kind == "other T-pose":
+        return None if scenario in NOT_JUDGED_OTHER else TARGET_MOTION_OTHER
     return None if scenario in NOT_JUDGED_OTHER else TARGET_OTHER
 
 
@@ -347,6 +363,7 @@ def label_and_score(method, model, take, draw, recorded=None):
               "segment": segment_right(lab.labels, raw, take.markerset),
               "ghosts": s.ghost_labeled_share if s.ghost_points else None,
               "arm": arm_after(lab.labels, raw, *draw.window) if draw.window else None, "seconds": seconds,
+              "frames_labeled": raw.points.shape[0],
               "confused": collections.Counter(zip(raw.truth_labels[present_wrong].tolist(),
                                                   lab.labels[present_wrong].tolist()))}
     if recorded is not None:
@@ -399,7 +416,8 @@ def print_row(take, name, kind, method, results):
     seconds = float(np.mean([r["seconds"] for r in results]))
     recorded = min(r["recorded"] for r in results) if "recorded" in results[0] else None
     RESULTS.append({"row": row, "scenario": name, "template": kind, "method": method, "markers": worst("markers"),
-                    "ghosts": max(ghosts) if ghosts else None, "back": min(arms) if arms else None})
+                    "ghosts": max(ghosts) if ghosts else None, "back": min(arms) if arms else None,
+                    "fps": min(r["frames_labeled"] / r["seconds"] for r in results)})
     if MARKDOWN:
         pct = lambda x: f"{100 * x:.2f} %"
         as_recorded = f"as recorded {pct(recorded[0])}" if recorded else ""
@@ -509,6 +527,22 @@ def synthetic_take():
     return Take(SYNTHETIC, take.truth, 120.0, "Z", take.markerset, {"T-pose": take.model}, ARM_SEGMENTS, ["all"])
 
 
+def motion_takes(scenario_names):
+    """One row per motion of mocaplabel.motions, each in a build of its own (seeded by the motion's
+    name), with that build's T-pose and another's as templates."""
+    from mocaplabel import motions, synthetic
+
+    takes = []
+    for motion in motions.MOTIONS:
+        build = zlib.crc32(motion.encode())
+        take = synthetic.make_take("full", frames=MOTION_FRAMES, rate=MOTION_RATE, seed=SEED, motion=motion,
+                                   build=build)
+        other = synthetic.make_take("full", frames=1, rate=MOTION_RATE, seed=SEED, build=build + 1).model
+        takes.append(Take(f"motion {motion}", take.truth, MOTION_RATE, "Z", take.markerset,
+                          {"T-pose": take.model, "other T-pose": other}, MOTION_ARM, list(scenario_names)))
+    return takes
+
+
 def parse_list(text, known, what):
     """A comma-separated option as a list, each entry checked against ``known``."""
     items = [t.strip().replace("-", " ").replace("_", " ") if what == "template" else t.strip()
@@ -528,7 +562,9 @@ def main(argv=None) -> int:
     parser.add_argument("--templates", default=",".join(TEMPLATES),
                         help="own (the take's labels), static (the subject's static trial), other static "
                              "(another subject's), other take (another subject's take); 'other-static' works too")
-    parser.add_argument("--sets", default="opensim,c3d", help="opensim (the TRC takes), c3d (the C3D samples)")
+    parser.add_argument("--sets", default="opensim,c3d",
+                        help="opensim (the TRC takes), c3d (the C3D samples), motions (the synthetic figure's "
+                             "motions beyond gait)")
     parser.add_argument("--no-synthetic", action="store_true", help="skip the synthetic take in scenario 'all'")
     parser.add_argument("--markdown", action="store_true", help="print the table as markdown (for the README)")
     parser.add_argument("--matrix", action="store_true",
@@ -556,7 +592,9 @@ def main(argv=None) -> int:
         parser.error(str(e))
     if args.write_results:
         args.markdown = args.matrix = True
-    with results_file.recorded("accuracy", "Accuracy (bench/accuracy.py)", args.write_results):
+    section = ("motions", "Motions beyond gait (bench/accuracy.py --sets motions)") \
+        if args.sets == "motions" else ("accuracy", "Accuracy (bench/accuracy.py)")
+    with results_file.recorded(*section, args.write_results):
         return measure(args)
 
 
@@ -567,17 +605,19 @@ def measure(args) -> int:
     methods = parse_list(args.methods, ["robust", "som", "som*"], "method")
     kinds = parse_list(args.templates, TEMPLATES, "template")
     scenario_names = parse_list(args.scenarios, SCENARIOS, "scenario")
-    sets = parse_list(args.sets, ["opensim", "c3d"], "set")
+    sets = parse_list(args.sets, ["opensim", "c3d", "motions"], "set")
     opensim, c3d = args.data / "opensim", args.data / "c3d_samples"
     have_opensim = "opensim" in sets and (opensim / MARKERSET).is_file()
     have_c3d = "c3d" in sets and c3d.is_dir()
-    if not have_opensim and not have_c3d:
+    if not have_opensim and not have_c3d and "motions" not in sets:
         print(f"no labeled takes at {args.data}: nothing to measure")
     LOADED.clear()
     if have_opensim:
         LOADED.extend(opensim_takes(opensim, scenario_names))
     if have_c3d:
         LOADED.extend(c3d_takes(c3d, scenario_names))
+    if "motions" in sets:
+        LOADED.extend(motion_takes(scenario_names))
     if not args.no_synthetic and "robust" in methods and "all" in scenario_names:
         LOADED.append(synthetic_take())
     cells = [(i, name) for i, take in enumerate(LOADED) for name in take.scenarios
@@ -605,8 +645,8 @@ def measure(args) -> int:
 
 
 def kinds_for(take, kinds):
-    """The template kinds asked for, and the synthetic take's T-pose."""
-    return kinds + (["T-pose"] if take.row == SYNTHETIC else [])
+    """The template kinds asked for, and the synthetic takes' T-poses."""
+    return kinds + (["T-pose"] if take.row == SYNTHETIC else MOTION_KINDS if take.row.startswith("motion ") else [])
 
 
 def run_cells(cells, kinds, methods, seeds, jobs):
@@ -697,6 +737,9 @@ def print_summary():
             worst.append(f"{kind}: {r['row']} {r['scenario']} {100 * r['markers']:.2f} %")
     print(f"\nrobust: {met} of {len(judged)} judged cells meet their target ({len(rows) - len(judged)} reported "
           f"only); worst cell per template (fewest markers right): " + "; ".join(worst))
+    slowest = min(rows, key=lambda r: r["fps"])
+    print(f"slowest draw: {slowest['row']} {slowest['scenario']} {slowest['template']}, "
+          f"{slowest['fps']:,.0f} frames/s")
 
 
 if __name__ == "__main__":
