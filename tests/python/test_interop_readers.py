@@ -40,8 +40,11 @@ SAMPLES = {
     "cgm24": ("c3d_samples/sample00_Vicon_Motion_Systems_pyCGM2_lower_limb_CGM24_Walking01.c3d",
               "cgm24_lower_limb_28"),
     **{f"eb015{k}": (f"c3d_samples/sample01_Eb015{k}.c3d", "eb015_clusters_26") for k in ("pr", "pi", "si", "vr")},
-    **{k: (f"opensim/{k}.trc", None) for k in ("subject01_static", "subject01_walk1", "subject02_static")},
+    **{k: (f"opensim/{k}.trc", None) for k in ("subject01_static", "subject01_walk1", "subject02_static",
+                                                 "subject02_running")},
 }
+# The run never shows L.Bicep: it is labeled from its subject's static trial, not from itself.
+TEMPLATES = {"subject02_running": "opensim/subject02_static.trc"}
 # The groups a written C3D does not carry from its source: the analog samples are not written, so
 # their description (ANALOG) and the force plates reading them (FORCE_PLATFORM) would be false.
 NOT_CARRIED = {"ANALOG", "FORCE_PLATFORM"}
@@ -55,6 +58,7 @@ class Written:
 
     source: pathlib.Path
     markerset: pathlib.Path
+    template: pathlib.Path | None
     converted: pathlib.Path  # convert -> .c3d
     converted_trc: pathlib.Path
     raw: pathlib.Path  # strip -> .c3d (labels gone, trajectories cut)
@@ -63,9 +67,10 @@ class Written:
     labeled_trc: pathlib.Path
 
 
-def write_all(source: pathlib.Path, markerset: pathlib.Path, folder: pathlib.Path, fill=False) -> Written:
+def write_all(source: pathlib.Path, markerset: pathlib.Path, folder: pathlib.Path, fill=False,
+              template: pathlib.Path | None = None) -> Written:
     folder.mkdir(parents=True, exist_ok=True)
-    w = Written(source, markerset, folder / "converted.c3d", folder / "converted.trc", folder / "raw.c3d", {},
+    w = Written(source, markerset, template, folder / "converted.c3d", folder / "converted.trc", folder / "raw.c3d", {},
                 folder / "labeled.c3d", folder / "labeled.trc")
     assert cli(["convert", str(source), str(w.converted)]) == 0
     assert cli(["convert", str(source), str(w.converted_trc)]) == 0
@@ -73,7 +78,7 @@ def write_all(source: pathlib.Path, markerset: pathlib.Path, folder: pathlib.Pat
     assert cli(["strip", str(source), str(w.raw), "--key", str(key), "--markerset", str(markerset), "--gaps",
                 "0.02"]) == 0
     w.key = json.loads(key.read_text())
-    label = ["label", str(w.raw), "--template", str(source), "--markerset", str(markerset)]
+    label = ["label", str(w.raw), "--template", str(template or source), "--markerset", str(markerset)]
     label += ["--fill"] if fill else []
     assert cli(label + ["-o", str(w.labeled)]) == 0
     assert cli(label + ["-o", str(w.labeled_trc)]) == 0
@@ -113,7 +118,8 @@ def written(tmp_path_factory):
     if SHARED_DATA.is_dir():
         for name, (path, markers) in SAMPLES.items():
             markerset = SHARED_DATA / OPENSIM_SET if markers is None else BENCH_SETS / f"{markers}.markerset.json"
-            out[name] = write_all(SHARED_DATA / path, markerset, root / name)
+            template = SHARED_DATA / TEMPLATES[name] if name in TEMPLATES else None
+            out[name] = write_all(SHARED_DATA / path, markerset, root / name, template=template)
     return out
 
 
@@ -357,7 +363,7 @@ def test_a_wrong_label_has_a_larger_residual_than_the_right_ones(written, name, 
     w = take(written, name)
     cap = read_capture(w.source)
     markerset = load_markerset(str(w.markerset))
-    model = model_from_capture(markerset, cap)
+    model = model_from_capture(markerset, read_capture(w.template) if w.template else cap)
     columns = cap.columns_of(list(markerset.marker_names))
     segments = list(markerset.marker_segments)
     a = 0
