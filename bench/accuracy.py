@@ -715,7 +715,9 @@ def print_matrix():
         if method == "robust":
             print(f"\nx: misses its target: markers right >= {100 * TARGET_OWN:g} % with the own template "
                   f"({100 * TARGET_OWN_GAPS20:g} % at gaps20), >= {100 * TARGET_OTHER:g} % with another "
-                  f"({', '.join(NOT_JUDGED_OTHER)} not judged); ghosts labeled <= {100 * TARGET_GHOSTS:g} %; "
+                  f"({', '.join(NOT_JUDGED_OTHER)} not judged); the synthetic figure's own T-pose >= "
+                  f"{100 * TARGET_OTHER:g} % in every scenario, another build's >= {100 * TARGET_MOTION_OTHER:g} % "
+                  f"(not judged at 10 and 20 % gaps); ghosts labeled <= {100 * TARGET_GHOSTS:g} %; "
                   f"back from 5th >= {100 * TARGET_BACK:g} %.")
 
 
