@@ -90,7 +90,8 @@ class ParameterWriter {
     std::vector<std::uint8_t> section{1, 0x50, 0, 84};  // kSectionHeader bytes
     section.insert(section.end(), out_.begin(), out_.end());
     const std::size_t blocks = (section.size() + kBlock - 1) / kBlock;
-    if (blocks > 255) throw InvalidArgument("C3D: the parameter section would exceed 255 blocks (too many labels)");
+    if (blocks > 255)
+      throw InvalidArgument("C3D: the parameter section would exceed 255 blocks (too many labels or parameters)");
     section.resize(blocks * kBlock, 0);
     section[2] = static_cast<std::uint8_t>(blocks);
     return section;
