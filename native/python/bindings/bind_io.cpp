@@ -159,9 +159,9 @@ constexpr const char* kReturns =
     "float32 metres (a measured sample's fit error, 0 = filled, negative = missing) or None; confidence "
     "(frames, columns) float32 or None; labels, descriptions (list[str]); rate (Hz); first_frame (int); "
     "up_axis ('Y' or 'Z', as the file gives it); screen (C3D X_SCREEN, Y_SCREEN or ''); units (the file's "
-    "length unit); c3d_parameters (the source parameters a C3D writer carries through, as 8-tuples). The arrays own "
-    "the "
-    "reader's buffers (no copy). Raises FileFormatError naming the file when it is missing, truncated or corrupt.";
+    "length unit); c3d_parameters (the source parameters a C3D writer carries through, as 8-tuples). The "
+    "arrays own the reader's buffers (no copy). Raises FileFormatError naming the file when it is missing, truncated "
+    "or corrupt.";
 
 constexpr const char* kWriterArgs =
     "\n\npoints: (frames, columns, 3) float32 metres, NaN = missing; labels: one per column; rate: Hz; "

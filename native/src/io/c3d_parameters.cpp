@@ -34,7 +34,7 @@ std::string trim(const std::string& s) {
 }
 
 C3dParameters::C3dParameters(const C3dBytes& bytes, std::size_t start) : bytes_(bytes) {
-  std::map<int, std::string> group_names;
+  std::map<int, std::size_t> group_of_id;  // a group's id -> its entry in groups_
   struct Pending {
     C3dParameter p;
     int group_id;
@@ -57,7 +57,7 @@ C3dParameters::C3dParameters(const C3dBytes& bytes, std::size_t start) : bytes_(
     // Where the next entry starts bounds this one's description (a last entry: the buffer's end).
     const std::size_t next_entry = next == 0 ? bytes.size() : offset_at + next;
     if (id < 0) {
-      group_names[-id] = name;
+      group_of_id[-id] = groups_.size();
       groups_.push_back({name, written, description_at(bytes, body, next_entry)});
     } else {
       Pending e{{}, id};
@@ -88,10 +88,10 @@ C3dParameters::C3dParameters(const C3dBytes& bytes, std::size_t start) : bytes_(
     pos = offset_at + next;
   }
   for (auto& e : pending) {
-    auto g = group_names.find(e.group_id);
-    e.p.group = g == group_names.end() ? std::string() : g->second;
-    for (const auto& group : groups_)
-      if (group.name == e.p.group) e.p.written_group = group.written_name;
+    if (auto g = group_of_id.find(e.group_id); g != group_of_id.end()) {
+      e.p.group = groups_[g->second].name;
+      e.p.written_group = groups_[g->second].written_name;
+    }
     parameters_.push_back(std::move(e.p));
   }
 }

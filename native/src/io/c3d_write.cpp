@@ -43,9 +43,7 @@ class ParameterWriter {
   void group(int id, const std::string& name, const std::string& description) {
     begin(-id, name);
     put_description(description);
-    last_group_ = id;
   }
-  int last_group_id() const { return last_group_; }
   // A parameter as the source file held it (values already Intel bytes).
   void carried(int group, const C3dCarriedParameter& p) {
     if (p.data.size() > 32000) throw InvalidArgument("C3D: the parameter " + p.group + ":" + p.name + " is too large");
@@ -87,13 +85,14 @@ class ParameterWriter {
   // padded to whole blocks.
   std::vector<std::uint8_t> finish() {
     if (last_offset_ != 0) set16(out_, last_offset_, 0);
-    std::vector<std::uint8_t> section{1, 0x50, 0, 84};  // kSectionHeader bytes
-    section.insert(section.end(), out_.begin(), out_.end());
-    const std::size_t blocks = (section.size() + kBlock - 1) / kBlock;
+    const std::size_t blocks = (kSectionHeader + out_.size() + kBlock - 1) / kBlock;
     if (blocks > 255)
       throw InvalidArgument("C3D: the parameter section would exceed 255 blocks (too many labels or parameters)");
-    section.resize(blocks * kBlock, 0);
-    section[2] = static_cast<std::uint8_t>(blocks);
+    // Sized once and filled by memcpy, not insert: GCC 12 warns falsely about the insert.
+    std::vector<std::uint8_t> section(blocks * kBlock, 0);
+    const std::uint8_t header[kSectionHeader] = {1, 0x50, static_cast<std::uint8_t>(blocks), 84};
+    std::memcpy(section.data(), header, kSectionHeader);
+    if (!out_.empty()) std::memcpy(section.data() + kSectionHeader, out_.data(), out_.size());
     return section;
   }
 
@@ -129,7 +128,6 @@ class ParameterWriter {
 
   std::vector<std::uint8_t> out_;
   std::size_t last_offset_ = 0;
-  int last_group_ = 0;
 };
 
 // LABELS, LABELS2, ... of at most 255 entries each.
@@ -191,8 +189,11 @@ std::vector<std::string> entries_written(const C3dCarriedParameter& p, const std
   return kept;
 }
 
-// The carried parameters, each group under one id after POINT, ANALOG and TRIAL.
-void write_carried(ParameterWriter& w, const Capture& c, bool& wrote_manufacturer, bool& wrote_camera_rate) {
+// The carried parameters, each group under one id after POINT, ANALOG and TRIAL,
+// then what the source lacked of MANUFACTURER and TRIAL:CAMERA_RATE, then our
+// own group, whose id it returns.
+int write_carried(ParameterWriter& w, const Capture& c) {
+  bool wrote_manufacturer = false, wrote_camera_rate = false;
   // Groups by their upper-case names (as readers match them), each written as first spelled.
   std::vector<std::string> groups{"POINT", "ANALOG", "TRIAL"};
   for (const auto& p : c.c3d_parameters) {
@@ -221,7 +222,10 @@ void write_carried(ParameterWriter& w, const Capture& c, bool& wrote_manufacture
     w.text(id, "COMPANY", "Mocap Labeler");
     w.text(id, "SOFTWARE", "mocaplabel");
   }
-  w.group(static_cast<int>(groups.size()) + 1, kOwnGroup, "Mocap Labeler: the labeling");
+  if (!wrote_camera_rate) w.real(3, "CAMERA_RATE", static_cast<float>(c.rate));
+  const int own = static_cast<int>(groups.size()) + 1;
+  w.group(own, kOwnGroup, "Mocap Labeler: the labeling");
+  return own;
 }
 
 }  // namespace
@@ -278,10 +282,7 @@ std::vector<std::uint8_t> c3d_bytes(const Capture& c) {
   w.int16(2, "BITS", {16});
   w.int16(3, "ACTUAL_START_FIELD", {static_cast<int>(first & 0xffff), static_cast<int>(first >> 16)}, true);
   w.int16(3, "ACTUAL_END_FIELD", {static_cast<int>(last & 0xffff), static_cast<int>(last >> 16)}, true);
-  bool wrote_manufacturer = false, wrote_camera_rate = false;
-  write_carried(w, c, wrote_manufacturer, wrote_camera_rate);
-  const int own = w.last_group_id();
-  if (!wrote_camera_rate) w.real(3, "CAMERA_RATE", static_cast<float>(c.rate));
+  const int own = write_carried(w, c);
   w.text(own, "SOFTWARE", "mocaplabel");
   if (channels) w.int16(own, "CONFIDENCE_CHANNELS", {channels});
   std::vector<std::uint8_t> params = w.finish();

@@ -19,8 +19,8 @@ Capture read_trc(const std::string& path);
 Capture read_trc_bytes(const char* data, std::size_t size, const std::string& name);
 
 // Writes a TRC file in the capture's units ("m", else "mm"); missing samples
-// are three NaN fields (every row has 2 + 3 x NumMarkers fields). Numbers are written so they read back to the same
-// float32. Residuals are not stored.
+// are three NaN fields (every row has 2 + 3 x NumMarkers fields). Numbers are
+// written so they read back to the same float32. Residuals are not stored.
 // `file_name`: the name the header's first line gives (default: the path's),
 // for a caller that writes a temporary file and renames it.
 void write_trc(const std::string& path, const Capture& capture, const std::string& file_name = "");
