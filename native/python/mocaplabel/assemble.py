@@ -76,10 +76,10 @@ def labeled_capture(capture: Capture, model, labeling, fill: bool = False) -> Ca
         residuals[f, m] = MEASURED
         taken[f, c] = True
 
+    # Before any fill, `points` holds exactly the measured samples.
     measured = residuals > 0
-    marker_points = np.where(measured[..., None], points, np.nan)
-    subject = measure_subject(model, marker_points, np.where(measured, np.arange(markers), -1))
-    residuals[measured] = fit_residuals(names, marker_points, subject)[measured]
+    subject = measure_subject(model, points, np.where(measured, np.arange(markers), -1))
+    residuals[measured] = fit_residuals(names, points, subject)[measured]
     if fill:
         _fill(points, residuals, labeling)
 

@@ -261,7 +261,8 @@ def make_take(
     # Keep the lowest sole point on the floor: a rigid vertical shift per frame. Beyond gait the
     # body rests on whatever is lowest (knees, hands, back: a marker), off it by the lift.
     sole_seg = np.array([_SEGMENT_INDEX[seg] for seg, _ in _SOLE_POINTS])
-    soles = _place(rotations, origins, sole_seg, _sole_rest(joints, sole_seg, scale), joints)
+    sole_rest = _sole_rest(joints, sole_seg, scale)
+    soles = _place(rotations, origins, sole_seg, sole_rest, joints)
     lowest = soles[:, :, 2].min(axis=1)
     if motion != "walk":
         lowest = np.minimum(lowest, truth[:, :, 2].min(axis=1))
@@ -275,7 +276,7 @@ def make_take(
             "offset": offset.tolist(), "tpose_frames": tpose_frames, "motion": motion, "build": build}
     # The T-pose's soles on the floor, as the take's first frames stand.
     rest = rest.copy()
-    rest[:, 2] -= _sole_rest(joints, sole_seg, scale)[:, 2].min() - SOLE_Z
+    rest[:, 2] -= sole_rest[:, 2].min() - SOLE_Z
     return SyntheticTake(markerset, SkeletonModel(markerset, rest), truth.astype(np.float32), float(rate),
                          int(min(tpose_frames, frames)), meta=meta)
 
