@@ -41,20 +41,23 @@ void define_som(py::module_& m) {
   m.def(
       "som_label",
       [](const SkeletonModel& model, const FloatArray& points, const SomParams& params, std::uint64_t seed,
-         const py::object& progress) {
+         const py::object& progress, const py::object& corrections) {
         const PointFrames view = point_frames(points);
         ProgressFn fn = progress_callback(progress);
+        const std::vector<Correction> fixes = corrections_from(corrections);
         py::gil_scoped_release release;
-        return som_label(model, view, params, seed, fn);
+        return som_label(model, view, params, seed, fn, fixes);
       },
       py::arg("model"), py::arg("points"), py::arg("params") = SomParams{}, py::arg("seed") = 0,
-      py::arg("progress") = py::none(),
+      py::arg("progress") = py::none(), py::arg("corrections") = py::none(),
       "Labels a take with the self-organizing map of Weber et al. (2008).\n\n"
       "model: the SkeletonModel whose rest positions (metres) are the map's neurons.\n"
       "points: (frames, slots, 3) float32 metres, NaN for empty slots (a float32 C-contiguous array is not "
       "copied).\n"
       "params: SomParams. seed: the presentation order's random seed (same seed, same result).\n"
       "progress: optional progress(done_frames, total_frames) -> bool; False cancels (raises Cancelled).\n"
+      "corrections: optional (frame, slot, marker index or None) items, hard constraints from their frame on "
+      "along the slot's points; a corrected marker's neuron moves onto its point.\n"
       "Frame 0 initialises the neurons by PCA alignment (som_initialise); every frame then adapts them, starting "
       "from the previous frame's. Returns a Labeling: labels = nearest neuron of each point, confidence = "
       "exp(-d^2 / (2 sigma^2)) of the point's distance d to it, positions = the neurons after each frame, "

@@ -10,6 +10,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include "mocaplabel/core/corrections.hpp"
 #include "mocaplabel/core/errors.hpp"
 #include "mocaplabel/core/point_frames.hpp"
 #include "mocaplabel/core/progress.hpp"
@@ -57,6 +58,18 @@ inline ProgressFn progress_callback(const py::object& cb) {
     py::object r = (*held)(done, total);
     return r.is_none() || r.cast<bool>();
   };
+}
+
+// A sequence of (frame, column, marker index or None) as Corrections.
+inline std::vector<Correction> corrections_from(const py::object& items) {
+  std::vector<Correction> out;
+  if (items.is_none()) return out;
+  for (const py::handle item : items) {
+    const auto t = py::reinterpret_borrow<py::sequence>(item);
+    if (py::len(t) != 3) throw InvalidArgument("a correction is (frame, column, marker index or None)");
+    out.push_back({t[0].cast<Index>(), t[1].cast<Index>(), t[2].is_none() ? -1 : t[2].cast<int>()});
+  }
+  return out;
 }
 
 }  // namespace mocaplabel::bindings

@@ -1,6 +1,6 @@
 """Type stubs of the compiled module mocaplabel._core (kept by hand, one section per area)."""
 
-from typing import Callable, Optional
+from typing import Callable, Optional, Sequence
 
 import numpy as np
 import numpy.typing as npt
@@ -63,7 +63,8 @@ class SomParams:
     def validate(self) -> None: ...
 
 def som_label(model: SkeletonModel, points: npt.ArrayLike, params: SomParams = ...,
-              seed: int = 0, progress: Progress = None) -> Labeling: ...
+              seed: int = 0, progress: Progress = None,
+              corrections: Optional[Sequence[tuple[int, int, Optional[int]]]] = None) -> Labeling: ...
 def som_initialise(model: SkeletonModel, cloud: npt.ArrayLike) -> np.ndarray: ...  # (markers, 3) float64
 def som_error(labeling: Labeling, points: npt.ArrayLike,
               max_iterations: int = 50) -> tuple[np.ndarray, float]: ...  # per frame (F,) float64, mean
@@ -135,7 +136,9 @@ class RobustParams:
     def table() -> list[dict]: ...
 
 def robust_label(model: SkeletonModel, points: npt.ArrayLike, fragments: Optional[npt.ArrayLike],
-                 params: RobustParams, up_axis: int = 2, progress: Progress = None) -> Labeling:
+                 params: RobustParams, up_axis: int = 2, progress: Progress = None,
+                 corrections: Optional[Sequence[tuple[int, int, Optional[int]]]] = None) -> Labeling:
     """points (frames, points, 3) float32 metres NaN-padded; fragments (frames, points) int32 or None;
-    up_axis 0/1/2. Releases the GIL; raises ValueError on bad input, Cancelled when progress says stop."""
+    up_axis 0/1/2; corrections (frame, slot, marker index or None) hard constraints.
+    Releases the GIL; raises ValueError on bad input, Cancelled when progress says stop."""
     ...

@@ -19,6 +19,7 @@ import numpy as np
 
 from . import _core
 from .assemble import labeled_capture
+from .corrections import load as load_corrections
 from .io import FORMATS, describe, read_capture, write_capture, write_json
 from .labeling import DEFAULT_METHOD, METHODS, label_points
 from .markerset import load_markerset
@@ -91,6 +92,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--z-up", action="store_true", help="turn Y-up input and template Z-up first")
     p.add_argument("--rate", type=float, help="rate in Hz for inputs that do not store it (PC2)")
     p.add_argument("--score", metavar="KEY.json", help="answer key from 'strip': print the labeling's accuracy")
+    p.add_argument("--corrections", metavar="FIX.json",
+                   help="corrections to hold: a JSON list of {frame, column, label} (docs/corrections.md)")
     p.add_argument("--subject", metavar="FILE.json",
                    help="write the subject's marker distances as the labeled take measures them, beside the "
                         "template's (docs/formats.md)")
@@ -158,11 +161,12 @@ def run_label(args) -> int:
     present = capture.present()
     # Each column of a raw capture is one trajectory: its index is the fragment id.
     fragments = np.where(present, np.arange(capture.columns, dtype=np.int32)[None, :], -1).astype(np.int32)
+    fixes = load_corrections(args.corrections, capture.labels) if args.corrections else []
     bar = ProgressBar(f"labeling {capture.frames} frames")
     start = time.monotonic()
     try:
         labeling = label_points(model, capture.points, method=args.method, params=params, fragments=fragments,
-                                up_axis=capture.up_axis, seed=args.seed, progress=bar)
+                                up_axis=capture.up_axis, seed=args.seed, progress=bar, corrections=fixes)
     finally:
         bar.close()
     seconds = time.monotonic() - start

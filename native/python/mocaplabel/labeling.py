@@ -3,11 +3,12 @@ the benchmarks) pick a method by name and pass parameters as plain keys."""
 
 from __future__ import annotations
 
-from typing import Callable, Optional
+from typing import Callable, Iterable, Optional, Sequence
 
 import numpy as np
 
 from . import _core
+from .corrections import resolve as resolve_corrections
 
 METHODS = ("robust", "som")
 DEFAULT_METHOD = "robust"
@@ -81,6 +82,7 @@ def label_points(
     up_axis: str = "Z",
     seed: int = 0,
     progress: ProgressCallback | None = None,
+    corrections: Iterable[Sequence] | None = None,
 ) -> _core.Labeling:
     """Labels a take.
 
@@ -92,14 +94,17 @@ def label_points(
     up_axis: the take's vertical axis, "X", "Y" or "Z".
     progress: called as progress(done_frames, total_frames) about a hundred
         times from the native loop; return False to cancel (raises Cancelled).
+    corrections: (frame, column, marker name or None) items (mocaplabel.corrections),
+        held from their frame on along the column's fragment and carried on.
     """
     native_params = make_params(method, params)
     if up_axis not in UP_AXES:
         raise ValueError(f"up_axis must be one of {', '.join(UP_AXES)}")
+    fixes = resolve_corrections(corrections or [], model.marker_set.marker_names)
     if method == "som":
-        return _core.som_label(model, points, native_params, seed=seed, progress=progress)
+        return _core.som_label(model, points, native_params, seed=seed, progress=progress, corrections=fixes)
     if fragments is None:
         fragments = np.full(np.shape(points)[:2], -1, dtype=np.int32)
     return _core.robust_label(
-        model, points, fragments, native_params, up_axis=UP_AXES[up_axis], progress=progress
+        model, points, fragments, native_params, up_axis=UP_AXES[up_axis], progress=progress, corrections=fixes
     )

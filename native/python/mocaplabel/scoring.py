@@ -136,3 +136,25 @@ def score_window(labels, truth_labels, frames: slice, present=None, markers: int
     if present is not None:
         present = np.asarray(present)[frames]
     return score(labels[frames], truth[frames], present, markers)
+
+
+def next_correction(labels, truth_labels, present=None) -> tuple[int, int, int] | None:
+    """The correction an animator makes next, told the truth: at the first frame where the marker
+    with the most wrong samples is wrong, (frame, slot, true marker or -1) of the cell that
+    involves it (its own point where that is there, else the point wrongly labeled with it).
+    None when every present point is right. The benchmarks and tests of corrections use it."""
+    labels, truth = np.asarray(labels), np.asarray(truth_labels)
+    present = np.ones(labels.shape, dtype=bool) if present is None else np.asarray(present)
+    wrong = present & (labels != truth)
+    if not wrong.any():
+        return None
+    counts = np.zeros(max(int(truth.max()), int(labels.max())) + 1, dtype=np.int64)
+    np.add.at(counts, truth[wrong & (truth >= 0)], 1)
+    np.add.at(counts, labels[wrong & (labels >= 0)], 1)
+    worst = int(np.argmax(counts))
+    involved = wrong & ((truth == worst) | (labels == worst))
+    frame = int(np.flatnonzero(involved.any(axis=1))[0])
+    slots = np.flatnonzero(involved[frame])
+    own = slots[truth[frame, slots] == worst]
+    slot = int(own[0] if own.size else slots[0])
+    return frame, slot, int(truth[frame, slot])

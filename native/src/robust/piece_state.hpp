@@ -21,7 +21,7 @@ namespace mocaplabel::robust {
 struct PieceState {
   PieceState(const BodyModel& templ_, const PointFrames& take_, const std::int32_t* fragments_, FrameRange seen_,
              const RobustParams& params_, const Eigen::Vector3d& up_, std::int32_t* labels_, float* confidence_,
-             float* positions_, ProgressReporter& progress_, Index& done_)
+             float* positions_, const std::int32_t* forced_, ProgressReporter& progress_, Index& done_)
       : templ(templ_),
         take(take_),
         fragments(fragments_),
@@ -31,6 +31,7 @@ struct PieceState {
         labels(labels_),
         confidence(confidence_),
         positions(positions_),
+        forced(forced_),
         body(templ_),
         calibrated(templ_),
         progress(progress_),
@@ -47,6 +48,9 @@ struct PieceState {
   std::int32_t* labels;  // the piece's rows of the result
   float* confidence;
   float* positions;  // null unless params.keep_positions
+  // The piece's rows of the labels the user's corrections force
+  // (ForcedLabels), or null: kept by every stage.
+  const std::int32_t* forced;
 
   Start start;
   BodyModel body;  // the subject: the template at its size, then measured on the take

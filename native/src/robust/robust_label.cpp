@@ -69,6 +69,7 @@ void find_start(PieceState& s) {
 
 void first_sweep(PieceState& s) {
   Tracker tracker(s.body, s.templ, s.take, s.fragments, s.params, s.up);
+  tracker.set_forced(s.forced);
   sweep(tracker, s.start.frame, s.take.frames - 1, 0, SweepOutput{s.labels, s.confidence, s.positions}, s);
 }
 
@@ -83,7 +84,8 @@ void rigid_fragments_first(PieceState& s) {
 
 void measure_subject(PieceState& s) {
   if (!s.two_sweeps()) return;
-  const auto own_spread = measure_subject_geometry(s.body, s.take, s.labels, s.confidence, kGeometryConfidence);
+  const auto own_spread =
+      measure_subject_geometry(s.body, s.take, s.labels, s.confidence, kGeometryConfidence, s.forced);
   calibrate_rigid_lengths(s.calibrated, s.body, own_spread, s.tolerance());
 }
 
@@ -95,6 +97,7 @@ void second_sweep(PieceState& s) {
   SweepOutput second{s.labels2.data(), s.confidence2.data(), nullptr};
   Tracker tracker(s.body, s.templ, s.take, s.fragments, s.params, s.up);
   tracker.set_check_exchanges(s.params.refine_geometry);
+  tracker.set_forced(s.forced);
   // Each frame is now reached from the other side: frames after the start
   // from the last seen frame back, frames before it from the first seen one
   // on. Not from a lost frame at the piece's end: the few labels the first
@@ -161,12 +164,22 @@ const PieceStage kPieceStages[] = {
     {"rigid_fragments_last", &RobustParams::rigid_fragments, rigid_fragments_last},
 };
 
+// After every stage: what the user corrected stays corrected (a stage that
+// exchanges two labels over a stretch may have reached a corrected frame).
+void keep_corrections(const std::int32_t* forced, Index frames, Index points, std::int32_t* labels, float* confidence,
+                      StageTrace& trace, size_t first_cell) {
+  if (forced)
+    trace.run("corrections", labels, first_cell, static_cast<size_t>(frames * points),
+              [&] { impose_forced(forced, frames, points, labels, confidence); });
+}
+
 void label_piece(PieceState& s, StageTrace& trace, size_t first_cell) {
   const size_t cells = static_cast<size_t>(s.take.frames * s.take.points);
   for (const PieceStage& stage : kPieceStages) {
     if (stage.enabled && !(s.params.*stage.enabled)) continue;
     if (stage.run != find_start && !s.found()) return;
     trace.run(stage.name, s.labels, first_cell, cells, [&] { stage.run(s); });
+    keep_corrections(s.forced, s.take.frames, s.take.points, s.labels, s.confidence, trace, first_cell);
   }
 }
 
@@ -175,7 +188,8 @@ void label_piece(PieceState& s, StageTrace& trace, size_t first_cell) {
 void validate(const RobustParams& p) { validate_params(p, robust_param_table(), "RobustParams"); }
 
 Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const std::int32_t* fragments,
-                      const RobustParams& params, int up_axis, const ProgressFn& progress_fn) {
+                      const RobustParams& params, int up_axis, const ProgressFn& progress_fn,
+                      const std::vector<Correction>& corrections) {
   validate(params);
   if (up_axis < 0 || up_axis > 2) throw InvalidArgument("up_axis must be 0 (X), 1 (Y) or 2 (Z)");
   require_points(take);
@@ -207,6 +221,9 @@ Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const
     cut_ids = cut_swapped_fragments(take, fragments);
     fragments = cut_ids.data();
   }
+  // Along the trajectories as cut: a correction made after the raw tracker
+  // swapped two markers holds for the part it was made on.
+  const ForcedLabels forced(take, fragments, corrections, n_markers);
   Index done = 0;
   const std::vector<char> lost = lost_frames(take, n_markers, params.reinit_share);
   for (const FrameRange& piece : split_at_losses(lost, kMinLostRun)) {
@@ -214,9 +231,10 @@ Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const
     const PointFrames part{take.point(piece.begin, 0), piece.end - piece.begin, take.points};
     FrameRange seen = seen_span(lost, piece);
     if (seen.begin >= 0) seen = {seen.begin - piece.begin, seen.end - piece.begin};
-    PieceState state(
-        templ, part, fragments ? fragments + offset : nullptr, seen, params, up, labels + offset, confidence + offset,
-        params.keep_positions ? out.positions.data() + piece.begin * n_markers * 3 : nullptr, progress, done);
+    PieceState state(templ, part, fragments ? fragments + offset : nullptr, seen, params, up, labels + offset,
+                     confidence + offset,
+                     params.keep_positions ? out.positions.data() + piece.begin * n_markers * 3 : nullptr,
+                     forced.empty() ? nullptr : forced.data() + offset, progress, done);
     label_piece(state, trace, static_cast<size_t>(offset));
   }
   // Over the whole take: a fragment tracked through a lost stretch votes
@@ -238,6 +256,7 @@ Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const
       exchange_witnessed_stretches(templ, take, fragments, labels, params.length_tolerance * templ.height());
     });
 
+  keep_corrections(forced.data(), take.frames, take.points, labels, confidence, trace, 0);
   trace.run("min_confidence", labels, 0, cells, [&] {
     for (size_t c = 0; c < cells; ++c)
       if (labels[c] >= 0 && confidence[c] < params.min_confidence) labels[c] = -1, confidence[c] = 0.0f;

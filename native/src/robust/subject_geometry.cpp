@@ -31,14 +31,25 @@ double median(std::vector<double>& v) {
 
 std::vector<Eigen::MatrixXd> measure_subject_geometry(BodyModel& body, const PointFrames& take,
                                                       const std::int32_t* labels, const float* confidence,
-                                                      float min_confidence) {
+                                                      float min_confidence, const std::int32_t* forced) {
   const int n_markers = body.marker_count();
   const Index stride = std::max<Index>(1, take.frames / kMaxFrames);
   const auto& sets = body.fit_sets();
-  // Per fit set: the sampled frames' marker positions, rows = markers of the set.
-  std::vector<std::vector<Eigen::MatrixX3d>> samples(sets.size());
+  // Per fit set: the sampled frames' marker positions, rows = markers of the
+  // set; beside them the frames where the user corrected one of the set's
+  // own markers, which measure the set alone once there are enough of them.
+  std::vector<std::vector<Eigen::MatrixX3d>> samples(sets.size()), vouched(sets.size());
   std::vector<Index> slot_of(static_cast<size_t>(n_markers));
-  for (Index f = 0; f < take.frames; f += stride) {
+  std::vector<char> corrected(static_cast<size_t>(n_markers));
+  for (Index f = 0; f < take.frames; ++f) {
+    const bool sampled = f % stride == 0;
+    std::fill(corrected.begin(), corrected.end(), 0);
+    bool any_corrected = false;
+    for (Index s = 0; forced && s < take.points; ++s) {
+      const std::int32_t m = forced[take.cell(f, s)];
+      if (m >= 0) corrected[static_cast<size_t>(m)] = 1, any_corrected = true;
+    }
+    if (!sampled && !any_corrected) continue;
     std::fill(slot_of.begin(), slot_of.end(), -1);
     for (Index s = 0; s < take.points; ++s) {
       const Index c = take.cell(f, s);
@@ -47,12 +58,18 @@ std::vector<Eigen::MatrixXd> measure_subject_geometry(BodyModel& body, const Poi
     for (size_t i = 0; i < sets.size(); ++i) {
       const auto& ms = sets[i].markers;
       if (!std::all_of(ms.begin(), ms.end(), [&](int m) { return slot_of[static_cast<size_t>(m)] >= 0; })) continue;
+      const bool vouches = std::any_of(ms.begin(), ms.begin() + sets[i].own,
+                                       [&](int m) { return corrected[static_cast<size_t>(m)] != 0; });
+      if (!sampled && !vouches) continue;
       Eigen::MatrixX3d x(static_cast<Eigen::Index>(ms.size()), 3);
       for (size_t k = 0; k < ms.size(); ++k)
         x.row(static_cast<Eigen::Index>(k)) = take.at(f, slot_of[static_cast<size_t>(ms[k])]);
-      samples[i].push_back(std::move(x));
+      if (vouches) vouched[i].push_back(x);
+      if (sampled) samples[i].push_back(std::move(x));
     }
   }
+  for (size_t i = 0; i < sets.size(); ++i)
+    if (vouched[i].size() >= kMinSamples) samples[i] = std::move(vouched[i]);
   std::vector<Eigen::MatrixXd> own_spread(sets.size());
   for (size_t i = 0; i < sets.size(); ++i) {
     const auto& frames = samples[i];

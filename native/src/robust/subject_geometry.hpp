@@ -21,9 +21,12 @@ namespace mocaplabel::robust {
 // markers strayed from its measured length (the spread, as across joints),
 // empty for a set not measured: a rigid pair strays by soft tissue and
 // noise, a label that sat on a ghost or on a neighbour's point by more.
+// forced (ForcedLabels' cells, or null): a set with enough frames where the
+// user corrected one of its own markers is measured on those frames only
+// (the user looked at them; the rest may be labeled by a wrong geometry).
 std::vector<Eigen::MatrixXd> measure_subject_geometry(BodyModel& body, const PointFrames& take,
                                                       const std::int32_t* labels, const float* confidence,
-                                                      float min_confidence);
+                                                      float min_confidence, const std::int32_t* forced = nullptr);
 
 // The calibrated body: each fit set of `calibrated` (the template at the
 // subject's size) takes measured's distance between two of its own markers

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "mocaplabel/core/corrections.hpp"
 #include "robust/assignment.hpp"
 #include "robust/initialisation.hpp"
 #include "robust/rigid_fit.hpp"
@@ -303,8 +304,29 @@ void Tracker::maybe_reinitialise() {
   }
 }
 
+void Tracker::impose_forced(Index t) {
+  for (Index i = 0; i < frame_.size(); ++i) {
+    const std::int32_t want = forced_[t * take_.points + frame_.slots[static_cast<size_t>(i)]];
+    if (want == ForcedLabels::kFree) continue;
+    const int had = marker_of_point_[static_cast<size_t>(i)];
+    if (had >= 0 && had != want) point_of_marker_[had] = -1, conf_[had] = 0.0f;
+    marker_of_point_[static_cast<size_t>(i)] = -1;
+    if (want < 0) continue;
+    const int other = point_of_marker_[want];
+    if (other >= 0 && other != i) marker_of_point_[static_cast<size_t>(other)] = -1;
+    // Not a prediction's find: its distance from the prediction says nothing
+    // of the track's error, and no run check may take it back.
+    if (other != i) tracked_[static_cast<size_t>(want)] = 0;
+    point_of_marker_[want] = static_cast<int>(i);
+    marker_of_point_[static_cast<size_t>(i)] = want;
+    conf_[want] = 1.0f;
+    by_structure_[static_cast<size_t>(want)] = 0;
+  }
+}
+
 void Tracker::commit(Index t, const SweepOutput& out) {
   const int n_markers = body_.marker_count();
+  if (forced_) impose_forced(t);
   for (int m = 0; m < n_markers; ++m) {
     auto& s = state_[m];
     const int p = point_of_marker_[m];

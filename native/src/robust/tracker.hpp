@@ -56,6 +56,10 @@ class Tracker {
   // segment as soon as its shape shows them (off while the shapes are the
   // template's, which may be another subject's).
   void set_check_exchanges(bool on) { check_exchanges_ = on; }
+  // (frames, points) labels the user's corrections force (ForcedLabels), or
+  // null: each frame's assignment takes them before it becomes the tracks'
+  // state, so the tracks follow a corrected marker on.
+  void set_forced(const std::int32_t* forced) { forced_ = forced; }
 
   // Re-initialisations done so far.
   int reinitialisations() const { return reinits_; }
@@ -92,6 +96,8 @@ class Tracker {
   // Solves the gated matches in edges_ for `rows`, component by component.
   void assign_components(const std::vector<int>& rows, int stage);
   void commit(Index t, const SweepOutput& out);
+  // Puts the forced labels of frame t into its assignment.
+  void impose_forced(Index t);
   // Takes back the labels of runs found from structure alone that did not
   // last params.confirm_frames frames.
   void confirm_runs(Index t, const SweepOutput& out);
@@ -142,6 +148,7 @@ class Tracker {
   int reinits_ = 0;
   Index t_ = 0;  // frame being labeled
   bool check_exchanges_ = false;
+  const std::int32_t* forced_ = nullptr;
 };
 
 }  // namespace mocaplabel::robust

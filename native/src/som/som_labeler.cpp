@@ -19,7 +19,7 @@ Positions frame_cloud(const PointFrames& points, Index frame) {
 }
 
 Labeling som_label(const SkeletonModel& model, const PointFrames& points, const SomParams& params, std::uint64_t seed,
-                   const ProgressFn& progress) {
+                   const ProgressFn& progress, const std::vector<Correction>& corrections) {
   params.validate();
   require_points(points);
   if (model.marker_count() < 1) throw InvalidArgument("the skeleton model has no markers");
@@ -29,6 +29,7 @@ Labeling som_label(const SkeletonModel& model, const PointFrames& points, const 
 
   const SomTree tree(model);
   const Index n_markers = model.marker_count();
+  const ForcedLabels forced(points, nullptr, corrections, static_cast<int>(n_markers));
   Labeling out(points.frames, points.points, n_markers);
   Positions neurons = som_initialise(model, first);
   const double two_sigma2 = 2.0 * params.sigma * params.sigma;
@@ -38,6 +39,13 @@ Labeling som_label(const SkeletonModel& model, const PointFrames& points, const 
   for (Index f = 0; f < points.frames; ++f) {
     SplitMix64 rng = frame_stream(seed, static_cast<std::uint64_t>(f));
     out.iterations[f] = adapt_frame(neurons, f == 0 ? first : frame_cloud(points, f), tree, params, rng);
+    // A corrected marker's neuron sits on its point, so the next frames adapt
+    // from the corrected body.
+    if (!forced.empty())
+      for (Index s = 0; s < points.points; ++s) {
+        const std::int32_t m = forced.data()[points.cell(f, s)];
+        if (m >= 0) neurons.row(m) = points.at(f, s).transpose();
+      }
     float* stored = out.positions.data() + f * n_markers * 3;
     for (Index m = 0; m < n_markers; ++m)
       for (int k = 0; k < 3; ++k) stored[m * 3 + k] = static_cast<float>(neurons(m, k));
@@ -50,6 +58,9 @@ Labeling som_label(const SkeletonModel& model, const PointFrames& points, const 
       out.labels[f * points.points + s] = b;
       out.confidence[f * points.points + s] = static_cast<float>(std::exp(-d2 / two_sigma2));
     }
+    if (!forced.empty())
+      impose_forced(forced.data() + f * points.points, 1, points.points, out.labels.data() + f * points.points,
+                    out.confidence.data() + f * points.points);
     reporter.update(f + 1);
   }
   return out;

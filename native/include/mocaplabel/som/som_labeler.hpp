@@ -2,7 +2,9 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
+#include "mocaplabel/core/corrections.hpp"
 #include "mocaplabel/core/labeling.hpp"
 #include "mocaplabel/core/point_frames.hpp"
 #include "mocaplabel/core/progress.hpp"
@@ -23,8 +25,10 @@ Positions frame_cloud(const PointFrames& points, Index frame);
 // frame, iterations the iterations used. A frame without points keeps the
 // previous neurons with 0 iterations. Throws InvalidArgument on bad params, a
 // take without frames or a first frame without points; Cancelled when
-// progress asks to stop.
+// progress asks to stop. corrections (ForcedLabels) hold in the labels, and a
+// corrected marker's neuron is moved onto its point before the next frame.
 Labeling som_label(const SkeletonModel& model, const PointFrames& points, const SomParams& params,
-                   std::uint64_t seed = 0, const ProgressFn& progress = {});
+                   std::uint64_t seed = 0, const ProgressFn& progress = {},
+                   const std::vector<Correction>& corrections = {});
 
 }  // namespace mocaplabel
