@@ -80,6 +80,17 @@ class RigidFragments {
         const std::int32_t id = fragments[take.cell(frames_[k], s)];
         if (id >= 0 && take.present(frames_[k], s)) samples_[index_of(id)].push_back({static_cast<Index>(k), s});
       }
+    size_t sampled = 0;
+    for (const auto& at : samples_) sampled += at.size();
+    free_at_.assign(sampled, 2);  // neither free nor labeled: every fragment differs at first
+    free_of_.resize(samples_.size());
+    changed_fragments([](size_t) {});
+    dependents_.resize(static_cast<size_t>(body.marker_count()));
+    for (int m = 0; m < body.marker_count(); ++m) {
+      dependents_[static_cast<size_t>(m)].push_back(m);
+      for (const Neighbour& n : body.neighbours()[static_cast<size_t>(m)])
+        dependents_[static_cast<size_t>(n.marker)].push_back(m);
+    }
   }
 
   int run() {
@@ -94,6 +105,7 @@ class RigidFragments {
     // marker had: the bound keeps two markers from trading points forever.
     const int most = kMostAdoptionsPerMarker * n_markers;
     int adopted = 0;
+    ChoiceCache caches[2] = {ChoiceCache(*this, false), ChoiceCache(*this, true)};
     while (adopted < most) {
       int pick = -1;
       std::optional<Choice> best;
@@ -101,17 +113,19 @@ class RigidFragments {
       // marker the template's lengths can find has its point.
       for (bool off_template : {false, true}) {
         for (int m = 0; m < n_markers; ++m) {
-          auto c = best_fragment(m, off_template);
+          const auto& c = caches[off_template].choice(m);
           if (!c) continue;
           const bool first = !best || depth_[static_cast<size_t>(m)] < depth_[static_cast<size_t>(pick)] ||
                              (depth_[static_cast<size_t>(m)] == depth_[static_cast<size_t>(pick)] &&
                               c->judgement.misfit < best->judgement.misfit);
-          if (first) best = std::move(c), pick = m;
+          if (first) best = c, pick = m;
         }
         if (best) break;
       }
       if (!best) {
         if (!displace_one()) break;
+        for (auto& cache : caches) cache.reset();
+        changed_fragments([](size_t) {});
         ++adopted;
         continue;
       }
@@ -119,6 +133,13 @@ class RigidFragments {
       const int mate = exchange_mate(pick, best->free);
       if (mate >= 0) exchange_through(pick, mate, ids_[best->fragment]);
       else take_fragment(pick, ids_[best->fragment]);
+      for (auto& cache : caches) {
+        cache.relabeled(pick);
+        if (mate >= 0) cache.relabeled(mate);
+      }
+      changed_fragments([&](size_t i) {
+        for (auto& cache : caches) cache.changed(i);
+      });
       ++adopted;
     }
     return adopted;
@@ -236,6 +257,7 @@ class RigidFragments {
     for (size_t i = 0; i < ids_.size(); ++i) {
       const auto& all = samples_[i];
       if (static_cast<Index>(all.size()) < opt_.min_frames) continue;
+      if (opt_.poll) opt_.poll();
       const int n = label_at(all.front());
       if (n < 0) continue;
       held.clear();
@@ -297,22 +319,98 @@ class RigidFragments {
 
   // The free fragment that would be the best marker m (closest to the
   // template's lengths among those that keep their distances), if any.
+  // Of all free fragments, ties to the first one.
   std::optional<Choice> best_fragment(int m, bool off_template) {
     std::optional<Choice> best;
-    std::vector<Sample> free, now;
-    for (size_t i = 0; i < ids_.size(); ++i) {
-      const auto& all = samples_[i];
-      if (static_cast<Index>(all.size()) < opt_.min_frames) continue;
-      free.clear();
-      for (const Sample& x : all)
-        if (label_at(x) < 0) free.push_back(x);
-      if (static_cast<double>(free.size()) < kFreeShare * static_cast<double>(all.size())) continue;
-      auto j = fits(m, free, off_template);
-      if (!j || (best && j->misfit >= best->judgement.misfit)) continue;
-      if (!better_than_labels(m, free, *j, now)) continue;
-      best = Choice{i, std::move(*j), free};
-    }
+    for (size_t i = 0; i < ids_.size(); ++i) prefer(best, m, i, off_template);
     return best;
+  }
+
+  // `best` becomes fragment i where i is free and a better marker m than it
+  // (a lower misfit, or as low and an earlier fragment).
+  void prefer(std::optional<Choice>& best, int m, size_t i, bool off_template) {
+    const auto& all = samples_[i];
+    const auto& free = free_of_[i];
+    if (static_cast<Index>(all.size()) < opt_.min_frames) return;
+    if (static_cast<double>(free.size()) < kFreeShare * static_cast<double>(all.size())) return;
+    if (opt_.poll) opt_.poll();
+    auto j = fits(m, free, off_template);
+    if (!j) return;
+    if (best && (j->misfit > best->judgement.misfit || (j->misfit == best->judgement.misfit && i > best->fragment)))
+      return;
+    if (!better_than_labels(m, free, *j, now_)) return;
+    best = Choice{i, std::move(*j), free};
+  }
+
+  // Each marker's best_fragment, kept between adoptions. A marker's choice
+  // depends only on its own labels, its neighbours' and the free samples of
+  // each fragment: an adoption recomputes the markers whose neighbourhood it
+  // relabeled, and for the others looks again only at the fragments whose
+  // free samples it changed. Without this, a poor template (many free
+  // fragments, every adoption a scan of all of them for every marker) made
+  // the stage take seconds.
+  class ChoiceCache {
+   public:
+    ChoiceCache(RigidFragments& rf, bool off_template)
+        : rf_(rf),
+          off_(off_template),
+          choice_(static_cast<size_t>(rf.body_.marker_count())),
+          valid_(choice_.size(), 0) {}
+
+    const std::optional<Choice>& choice(int m) {
+      const size_t mi = static_cast<size_t>(m);
+      if (!valid_[mi]) {
+        choice_[mi] = rf_.best_fragment(m, off_);
+        valid_[mi] = 1, seen_[mi] = changed_.size();
+        return choice_[mi];
+      }
+      auto& c = choice_[mi];
+      const auto from = changed_.begin() + static_cast<long>(seen_[mi]);
+      seen_[mi] = changed_.size();
+      if (c && std::find(from, changed_.end(), c->fragment) != changed_.end()) {
+        c = rf_.best_fragment(m, off_);
+        return c;
+      }
+      std::vector<size_t> look(from, changed_.end());
+      std::sort(look.begin(), look.end());
+      look.erase(std::unique(look.begin(), look.end()), look.end());
+      for (size_t i : look) rf_.prefer(c, m, i, off_);
+      return c;
+    }
+    void relabeled(int m) {
+      for (int d : rf_.dependents_[static_cast<size_t>(m)]) valid_[static_cast<size_t>(d)] = 0;
+    }
+    void changed(size_t fragment) { changed_.push_back(fragment); }
+    void reset() { std::fill(valid_.begin(), valid_.end(), 0); }
+
+   private:
+    RigidFragments& rf_;
+    bool off_;
+    std::vector<std::optional<Choice>> choice_;
+    std::vector<char> valid_;
+    std::vector<size_t> seen_ = std::vector<size_t>(choice_.size(), 0);  // changed_ entries already looked at
+    std::vector<size_t> changed_;  // fragments whose free samples changed, in order
+  };
+
+  // The fragments whose free samples differ from `free_at_` (per fragment and
+  // sample: free or not), which then records them as they are, and their
+  // free samples (free_of_). Runs after every change of labels.
+  template <class Each>
+  void changed_fragments(Each&& each) {
+    size_t at = 0;
+    for (size_t i = 0; i < samples_.size(); ++i) {
+      bool changed = false;
+      for (const Sample& x : samples_[i]) {
+        const char free = label_at(x) < 0 ? 1 : 0;
+        if (free_at_[at] != free) free_at_[at] = free, changed = true;
+        ++at;
+      }
+      if (!changed) continue;
+      free_of_[i].clear();
+      for (const Sample& x : samples_[i])
+        if (label_at(x) < 0) free_of_[i].push_back(x);
+      each(i);
+    }
   }
 
   static double total_misfit(const Judgement& a, const Judgement& b) {
@@ -419,6 +517,12 @@ class RigidFragments {
   std::vector<Index> slot_of_;  // (sampled frame, marker) -> slot or -1
   std::vector<std::int32_t> ids_;  // fragment ids seen in the sampled frames, sorted
   std::vector<std::vector<Sample>> samples_;  // per fragment: its sampled points
+  // Per marker: itself and the markers that judge it as a neighbour (whose
+  // choice changes when its labels do).
+  std::vector<std::vector<int>> dependents_;
+  std::vector<char> free_at_;  // per fragment and sampled point: free when last looked at (changed_fragments)
+  std::vector<std::vector<Sample>> free_of_;  // per fragment: its sampled points no marker holds
+  std::vector<Sample> now_;  // scratch of prefer()
 };
 
 }  // namespace

@@ -16,6 +16,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 
 #include "mocaplabel/core/point_frames.hpp"
 #include "robust/body_model.hpp"
@@ -31,6 +32,9 @@ struct RigidFragmentOptions {
   Index min_frames = 20;
   // Confidence given to adopted samples.
   float confidence = 0.6f;
+  // Called between two candidates (ProgressReporter::poll: a cancel is
+  // honoured while a poor fit leaves many free fragments to judge); may be empty.
+  std::function<void()> poll;
 };
 
 // Relabels in place: labels and confidence are (frames, points) as the

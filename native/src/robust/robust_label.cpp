@@ -48,8 +48,9 @@ void sweep(Tracker& tracker, Index from, Index to_fwd, Index to_bwd, const Sweep
   tracker.sweep(from, to_fwd, to_bwd, out, [&] { s.progress.update(++s.done); });
 }
 
-RigidFragmentOptions rigid_options(const PieceState& s) {
+RigidFragmentOptions rigid_options(PieceState& s) {
   RigidFragmentOptions rigid;
+  rigid.poll = [&progress = s.progress] { progress.poll(); };
   rigid.tolerance = s.tolerance();
   rigid.min_frames = std::max<Index>(kRigidMinFrames, 2 * s.params.confirm_frames);
   rigid.confidence = kRigidConfidence;
@@ -173,13 +174,28 @@ void keep_corrections(const std::int32_t* forced, Index frames, Index points, st
               [&] { impose_forced(forced, frames, points, labels, confidence); });
 }
 
+bool is_sweep(const PieceStage& stage) { return stage.run == first_sweep || stage.run == second_sweep; }
+
+// Progress: the sweeps count a unit per frame; the other stages share one
+// more unit per frame of the piece, each stage's share counted as it ends
+// (or is skipped).
 void label_piece(PieceState& s, StageTrace& trace, size_t first_cell) {
   const size_t cells = static_cast<size_t>(s.take.frames * s.take.points);
+  const Index others = static_cast<Index>(std::count_if(std::begin(kPieceStages), std::end(kPieceStages),
+                                                        [](const PieceStage& p) { return !is_sweep(p); }));
+  Index ended = 0;
+  const auto count_stage = [&] {
+    ++ended;
+    s.done += s.take.frames * ended / others - s.take.frames * (ended - 1) / others;
+    s.progress.update(s.done);
+  };
   for (const PieceStage& stage : kPieceStages) {
-    if (stage.enabled && !(s.params.*stage.enabled)) continue;
-    if (stage.run != find_start && !s.found()) return;
-    trace.run(stage.name, s.labels, first_cell, cells, [&] { stage.run(s); });
-    keep_corrections(s.forced, s.take.frames, s.take.points, s.labels, s.confidence, trace, first_cell);
+    const bool runs = (!stage.enabled || s.params.*stage.enabled) && (stage.run == find_start || s.found());
+    if (runs) {
+      trace.run(stage.name, s.labels, first_cell, cells, [&] { stage.run(s); });
+      keep_corrections(s.forced, s.take.frames, s.take.points, s.labels, s.confidence, trace, first_cell);
+    }
+    if (!is_sweep(stage)) count_stage();
   }
 }
 
@@ -204,7 +220,8 @@ Labeling robust_label(const SkeletonModel& model, const PointFrames& take, const
   out.iterations.assign(static_cast<size_t>(take.frames), 0);
   if (params.keep_positions) out.positions.assign(static_cast<size_t>(take.frames * n_markers * 3), std::nanf(""));
 
-  const Index passes = params.backward_pass ? 2 : 1;
+  // The sweeps' frames, and as many units for the other stages (label_piece).
+  const Index passes = params.backward_pass ? 3 : 2;
   ProgressReporter progress(progress_fn, take.frames * passes);
   Eigen::Vector3d up = Eigen::Vector3d::Zero();
   up[up_axis] = 1.0;
