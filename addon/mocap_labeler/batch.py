@@ -5,7 +5,16 @@
         label (INPUT.c3d|INPUT.trc | --source NAME) -o OUT.blend \\
         (--rig ARMATURE | --template STATIC --markerset SET.json) \\
         [--method robust|som] [--param KEY=VALUE ...] [--seed N] [--no-armature] \\
-        [--export LABELED.trc|.c3d] [--scene SCENE.blend]
+        [--corrections FIX.json] [--export LABELED.trc|.c3d] [--scene SCENE.blend]
+
+    blender -b --factory-startup --python-expr "..." -- \\
+        make-rig STATIC.c3d|.trc --markerset SET.json -o RIG.blend [--name NAME] [--frame ROW]
+
+`make-rig` writes a template rig: an armature with one bone per segment of the marker set, built
+from the labeled static capture, with one marker empty per marker of the set on its bones (the
+static's other markers are left out and named); `label --scene RIG.blend --rig NAME` then labels
+against it. `label` prints `mocap_labeler: warning: ...` lines on stderr when the result is poor
+(mocaplabel.review) and still exits 0.
 
 or, with Blender as a Python module (bpy, no `blender` program), the same
 arguments as a list: `import bpy, mocap_labeler.batch as b; b.main(["label", ...])`
@@ -42,7 +51,7 @@ class _Parser(argparse.ArgumentParser):
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="mocap_labeler.batch", description="Label unlabeled motion-capture markers "
                      "(arguments after Blender's '--').")
-    commands = parser.add_subparsers(dest="command", metavar="label")
+    commands = parser.add_subparsers(dest="command", metavar="label|make-rig")
     label = commands.add_parser("label", help="label a take and save the result as a .blend")
     label.add_argument("input", nargs="?", help="unlabeled capture file (.c3d or .trc)")
     label.add_argument("--source", help="object or collection of the opened scene holding the "
@@ -56,22 +65,32 @@ def build_parser() -> argparse.ArgumentParser:
     label.add_argument("--param", action="append", default=[], metavar="KEY=VALUE",
                        help="a parameter of the method (repeatable)")
     label.add_argument("--seed", type=int, default=0)
+    label.add_argument("--corrections", metavar="FIX.json",
+                       help="corrections to hold: a JSON list of {frame, column, label} (docs/corrections.md)")
     label.add_argument("--no-armature", action="store_true", help="write only the labeled empties")
     label.add_argument("--export", help="also write the labeled markers to this .c3d or .trc")
     label.add_argument("--scene", help="open this .blend first (what `blender -b SCENE.blend` does)")
+    rig = commands.add_parser("make-rig", help="make a template rig from a labeled static capture")
+    rig.add_argument("static", help="labeled static capture (.c3d or .trc)")
+    rig.add_argument("--markerset", required=True, help="marker-set .json: which markers, on which segments")
+    rig.add_argument("-o", "--output", required=True, help="the .blend to write")
+    rig.add_argument("--name", help="the rig's name (default: the marker set's name + ' rig')")
+    rig.add_argument("--frame", type=int, help="row of the static capture to build from (default: its fullest)")
     return parser
 
 
 def parse_args(argv: list[str]) -> argparse.Namespace:
     args = build_parser().parse_args(argv)
-    if args.command != "label":
-        raise UsageError("the only command is 'label'")
+    if args.command not in ("label", "make-rig"):
+        raise UsageError("the commands are 'label' and 'make-rig'")
+    if not args.output.lower().endswith(".blend"):
+        raise UsageError(f"the output must be a .blend file, not '{args.output}'")
+    if args.command == "make-rig":
+        return args
     if bool(args.input) == bool(args.source):
         raise UsageError("give either an INPUT file or --source NAME, not both or neither")
     if bool(args.rig) == bool(args.template):
         raise UsageError("give either --rig ARMATURE or --template STATIC [--markerset SET.json]")
-    if not args.output.lower().endswith(".blend"):
-        raise UsageError(f"the output must be a .blend file, not '{args.output}'")
     if args.export and os.path.splitext(args.export)[1].lower() not in (".c3d", ".trc"):
         raise UsageError(f"--export writes .c3d or .trc, not '{args.export}'")
     params = {}
@@ -128,11 +147,50 @@ def save_atomically(path: str) -> None:
             os.remove(tmp)
 
 
+def warn(message: str) -> None:
+    print(f"mocap_labeler: warning: {message}", file=sys.stderr)
+
+
+def load_corrections(path: str, take) -> list[tuple]:
+    """A corrections file as LabelJob takes them: (row, column name, label)."""
+    from .mocaplabel import corrections
+
+    names = list(take.capture.labels)
+    return [(row, names[column], label) for row, column, label in corrections.load(path, names)]
+
+
+def make_rig(args: argparse.Namespace, log=print) -> None:
+    """The make-rig command (raises on failure)."""
+    import bpy
+
+    from . import pipeline, rig_template
+    from .mocaplabel import load_markerset
+
+    bpy.ops.wm.read_homefile(use_empty=True)
+    ensure_enabled()
+    scene = bpy.context.scene
+    markerset = load_markerset(args.markerset)
+    static = pipeline.read_capture_file(args.static)
+    frame = args.frame if args.frame is not None else rig_template.fullest_row(static, markerset)
+    rig = rig_template.create_rig_from_markers(scene, static, markerset, frame, name=args.name)
+    empties, left_out = rig_template.create_marker_template(scene, static, rig, frame, markerset=markerset)
+    log(f"mocap_labeler: rig '{rig.name}': {len(rig.data.bones)} bones, {len(empties)} markers of "
+        f"{markerset.name} from row {frame} of {os.path.basename(args.static)}")
+    if left_out:
+        log(f"mocap_labeler: left out (not in the marker set): {', '.join(left_out)}")
+    save_atomically(args.output)
+    log(f"mocap_labeler: saved {os.path.abspath(args.output)}")
+
+
 def run(args: argparse.Namespace, log=print) -> None:
     """The label command (raises on failure)."""
     import bpy
 
     from . import axes, labeled_export, ops_label, pipeline, scene_sources
+
+    if args.command == "make-rig":
+        make_rig(args, log)
+        return
 
     if args.scene:
         if not os.path.isfile(args.scene):
@@ -144,8 +202,10 @@ def run(args: argparse.Namespace, log=print) -> None:
         bpy.ops.wm.read_homefile(use_empty=True)
         ensure_enabled()  # in case the home file's preferences left it out
     scene = bpy.context.scene
+    source = None
     if args.source:
-        take = pipeline.take_from_source(scene, scene_sources.find_source(scene, args.source))
+        source = scene_sources.find_source(scene, args.source)
+        take = pipeline.take_from_source(scene, source)
     else:
         # A file starts the timeline at the capture's own rate, as File > Import does.
         take = pipeline.take_from_file(scene, args.input, fit_scene=True)
@@ -155,12 +215,17 @@ def run(args: argparse.Namespace, log=print) -> None:
         if rig is None or rig.type != "ARMATURE":
             raise ValueError(f"the scene has no armature named '{args.rig}'")
     model = pipeline.template_model(rig=rig, template=args.template or "", markerset=args.markerset or "")
-    job = pipeline.LabelJob(take, model, rig=rig, method=args.method, params=args.params, seed=args.seed)
+    fixes = load_corrections(args.corrections, take) if args.corrections else []
+    job = pipeline.LabelJob(take, model, rig=rig, method=args.method, params=args.params, seed=args.seed,
+                            corrections=fixes)
+    job.source = source
     job.run()
-    result = job.write(scene, armature=not args.no_armature)
-    ops_label.store_result(scene.mocaplabel, result)
+    scene.mocaplabel.make_armature = not args.no_armature
+    result = ops_label.write_result(bpy.context, job)
     log(f"mocap_labeler: {result.summary}")
     log(f"mocap_labeler: {result.subject.summary()}")
+    for message in result.warnings:
+        warn(message)
     if args.export:
         labeled = result.markers_only()
         up_axis = take.capture.meta.get("file_up_axis", "Z")

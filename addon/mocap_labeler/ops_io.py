@@ -155,8 +155,19 @@ class MOCAPLABEL_OT_export_labeled(bpy.types.Operator, ExportHelper):
         return {"FINISHED"}
 
 
+def io_anim_c3d_enabled() -> bool:
+    """Whether io_anim_c3d's importer is registered (its File > Import > C3D entry is there)."""
+    return hasattr(bpy.types, "IMPORT_ANIM_OT_c3d")  # its operator is import_anim.c3d
+
+
 def menu_import(self, _context):
-    self.layout.operator(MOCAPLABEL_OT_import_capture.bl_idname, text="Unlabeled Mocap (.c3d/.trc)")
+    # One C3D entry in File > Import: with io_anim_c3d's there, ours offers TRC only (its armature
+    # is a source as it is: the panel picks it up as the active object).
+    if io_anim_c3d_enabled():
+        op = self.layout.operator(MOCAPLABEL_OT_import_capture.bl_idname, text="Unlabeled Mocap (.trc)")
+        op.filter_glob = "*.trc"
+    else:
+        self.layout.operator(MOCAPLABEL_OT_import_capture.bl_idname, text="Unlabeled Mocap (.c3d/.trc)")
 
 
 def menu_export(self, _context):

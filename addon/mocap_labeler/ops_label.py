@@ -26,14 +26,31 @@ def status_text(context, text: str | None) -> None:
         workspace.status_text_set(text)
 
 
-def store_result(settings, result: pipeline.LabelResult) -> None:
-    """Keeps the run's per-marker numbers on the scene settings for the panel."""
+def store_result(settings, result: pipeline.LabelResult, times=None) -> None:
+    """Keeps the run's per-marker numbers, doubtful stretches (in scene frames: `times` are the
+    scene frames of the take's rows) and warnings on the scene settings for the panel."""
     settings.results.clear()
-    for name, share, conf in zip(result.markers, result.labeled_share, result.mean_confidence):
+    doubtful = {}
+    for stretch in result.stretches:
+        doubtful[stretch.marker] = doubtful.get(stretch.marker, 0) + 1
+    fit = result.fit_error if result.fit_error is not None else [float("nan")] * len(result.markers)
+    for name, share, conf, error in zip(result.markers, result.labeled_share, result.mean_confidence, fit):
         item = settings.results.add()
         item.name = name
         item.labeled_share = float(share) * 100.0
         item.mean_confidence = float(conf)
+        item.fit_error = float(error) * 1000.0 if error == error else -1.0
+        item.doubtful = doubtful.get(name, 0)
+    settings.stretches.clear()
+    for stretch in result.stretches:
+        item = settings.stretches.add()
+        item.marker = stretch.marker
+        first, last = stretch.start, stretch.end - 1
+        item.frame_start = int(round(times[first])) if times is not None else first
+        item.frame_end = int(round(times[last])) if times is not None else last
+        item.reasons = ", ".join(stretch.reasons)
+        item.markers = ", ".join(stretch.markers)
+    settings.result_warnings = "\n".join(result.warnings)
     settings.result_summary = result.summary
     settings.result_subject = result.subject.summary()
     settings.result_segment_scales = json.dumps(result.subject.segment_scales())
@@ -41,10 +58,50 @@ def store_result(settings, result: pipeline.LabelResult) -> None:
     settings.result_armature = result.armature
 
 
+def active_source(context):
+    """The active object when it can be a source (an io_anim_c3d import leaves its armature
+    active), else None."""
+    from .scene_sources import looks_like_source
+
+    ob = getattr(context, "active_object", None)
+    return ob if looks_like_source(ob) else None
+
+
+def chosen_source(context, adopt: bool = False):
+    """The Source setting, or when it is empty the active object that can be one (set as the
+    Source when `adopt`, so the panel shows what was labeled)."""
+    settings = context.scene.mocaplabel
+    source = settings.source()
+    if source is not None:
+        return source
+    source = active_source(context)
+    if source is not None and adopt:
+        settings.source_kind = "OBJECT"
+        settings.source_object = source
+    return source
+
+
+def template_problem(settings) -> str | None:
+    """Why the template settings cannot label yet, or None."""
+    if settings.template_kind == "RIG" and settings.rig is None:
+        return "Choose a template rig (Template Tools make one), or switch Template to File"
+    if settings.template_kind == "FILE" and not (settings.template_path or settings.markerset_path):
+        return "Choose a static capture and its marker set (or a marker set with rest positions)"
+    return None
+
+
+def earlier_results(source_name: str):
+    """(labeled collection, armature) that an earlier run on this source wrote, each or None."""
+    collection = next((c for c in bpy.data.collections if c.get(pipeline.PROP_SOURCE) == source_name), None)
+    armature = next((o for o in bpy.data.objects
+                     if o.type == "ARMATURE" and o.get(pipeline.PROP_SOURCE) == source_name), None)
+    return collection, armature
+
+
 def prepare_job(context) -> pipeline.LabelJob:
     """The run's inputs from the panel settings (main thread: reads the scene)."""
     settings = context.scene.mocaplabel
-    source = settings.source()
+    source = chosen_source(context, adopt=True)
     if source is None:
         raise ValueError("choose the unlabeled markers to label (Source)")
     rig = settings.rig if settings.template_kind == "RIG" else None
@@ -54,8 +111,10 @@ def prepare_job(context) -> pipeline.LabelJob:
     markerset = bpy.path.abspath(settings.markerset_path) if settings.template_kind == "FILE" else ""
     model = pipeline.template_model(rig=rig, template=template, markerset=markerset)
     take = pipeline.take_from_source(context.scene, source)
-    return pipeline.LabelJob(take, model, rig=rig, method=settings.method,
-                             params=settings.method_params(), seed=settings.seed)
+    job = pipeline.LabelJob(take, model, rig=rig, method=settings.method, params=settings.method_params(),
+                            seed=settings.seed, corrections=settings.held_corrections(take.name))
+    job.source = source
+    return job
 
 
 class _Worker:
@@ -102,8 +161,15 @@ class MOCAPLABEL_OT_label(bpy.types.Operator):
         if cls.running:
             cls.poll_message_set_safe("Labeling is already running (Esc cancels it)")
             return False
-        if settings is None or settings.source() is None:
-            cls.poll_message_set_safe("Choose the unlabeled markers (Source) first")
+        if settings is None:
+            return False
+        if settings.source() is None and active_source(context) is None:
+            cls.poll_message_set_safe("Choose the unlabeled markers (Source), or make an imported take "
+                                      "the active object")
+            return False
+        problem = template_problem(settings)
+        if problem:
+            cls.poll_message_set_safe(problem)
             return False
         return True
 
@@ -186,12 +252,28 @@ class MOCAPLABEL_OT_label(bpy.types.Operator):
         status_text(context, None)
 
     def _finish(self, context, job: pipeline.LabelJob):
-        settings = context.scene.mocaplabel
-        with object_mode(context):
-            result = job.write(context.scene, armature=settings.make_armature)
-        store_result(settings, result)
-        self.report({"INFO"}, result.summary)
+        result = write_result(context, job)
+        if result.warnings:
+            self.report({"WARNING"}, f"{result.summary}. Poor result: {'; '.join(result.warnings)}")
+        else:
+            self.report({"INFO"}, result.summary)
         return {"FINISHED"}
+
+
+def write_result(context, job: pipeline.LabelJob) -> pipeline.LabelResult:
+    """Writes a finished run beside its source, in place of the source's earlier result, and
+    keeps its numbers for the panel (one undo step with the operator that calls it)."""
+    from .scene_sources import parent_collection
+
+    scene = context.scene
+    settings = scene.mocaplabel
+    source = getattr(job, "source", None)
+    into = parent_collection(scene, source) if source is not None else None
+    with object_mode(context):
+        result = job.write(scene, armature=settings.make_armature, into=into,
+                           replace=earlier_results(job.take.name))
+    store_result(settings, result, job.take.times)
+    return result
 
 
 classes = (MOCAPLABEL_OT_label,)

@@ -16,6 +16,7 @@ import dataclasses
 import json
 import math
 import time
+import warnings
 from typing import Callable, Optional
 
 import numpy as np
@@ -34,6 +35,9 @@ PROP_TIME_STEP = "mocaplabel_time_step"
 PROP_UP_AXIS = "mocaplabel_file_up_axis"
 # On the labeled collection: the subject as the take measures it (mocaplabel.subject), as JSON.
 PROP_SUBJECT = "mocaplabel_subject"
+# On the labeled collection and the armature: the name of the source they were labeled from, so
+# that labeling it again replaces them.
+PROP_SOURCE = "mocaplabel_source"
 
 
 @dataclasses.dataclass
@@ -171,14 +175,19 @@ class LabelResult:
     mean_confidence: np.ndarray
     seconds: float
     subject: object  # mocaplabel.subject.SubjectMeasure
+    fit_error: np.ndarray = None  # per marker: median fit error of its labeled samples, metres (NaN: none)
+    stretches: list = dataclasses.field(default_factory=list)  # mocaplabel.review.Stretch, rows of the take
+    warnings: list = dataclasses.field(default_factory=list)  # mocaplabel.review.run_warnings
+    corrections: int = 0  # corrections the run held
     collection: object = None
     armature: object = None
 
     @property
     def summary(self) -> str:
         share = float(np.mean(self.labeled_share)) * 100 if len(self.markers) else 0.0
+        held = f", {self.corrections} correction{'s' * (self.corrections != 1)} held" if self.corrections else ""
         return (f"{len(self.markers)} markers over {self.labeled.frames} frames: "
-                f"{share:.1f} % labeled, in {self.seconds:.1f} s")
+                f"{share:.1f} % labeled, in {self.seconds:.1f} s{held}")
 
     def markers_only(self) -> Capture:
         """The labeled markers without the unlabeled leftovers (what Export writes)."""
@@ -194,7 +203,9 @@ class LabelJob:
     """A run's inputs; run() may be called on a worker thread."""
 
     def __init__(self, take: Take, model, rig=None, method: str = "robust", params: dict | None = None,
-                 seed: int = 0):
+                 seed: int = 0, corrections=()):
+        """corrections: (input row, input column name, marker name or None) items (mocaplabel.corrections
+        in the take's column names); ValueError names one that does not fit the take."""
         self.take = take
         self.model = model
         self.rig = rig
@@ -203,39 +214,67 @@ class LabelJob:
         self.seed = seed
         self.labeling = None
         self.seconds = 0.0
+        self._result = None
         if take.capture.frames == 0 or not take.capture.present().any():
             raise ValueError(f"'{take.name}' holds no marker samples to label")
+        columns = {name: i for i, name in enumerate(take.capture.labels)}
+        self.corrections = []
+        for row, column, label in corrections:
+            if column not in columns:
+                raise ValueError(f"a correction names the point '{column}', which '{take.name}' does not have")
+            self.corrections.append((int(row), columns[column], label or None))
 
     def run(self, progress: Optional[Callable[[int, int], Optional[bool]]] = None):
-        """Labels the whole take. No bpy: safe off the main thread."""
+        """Labels the whole take and sums it up (result()). No bpy: safe off the main thread."""
         start = time.perf_counter()
         capture = self.take.capture
         self.labeling = label_points(self.model, capture.points, method=self.method, params=self.params,
                                      fragments=fragment_ids(capture), up_axis=capture.up_axis,
-                                     seed=self.seed, progress=progress)
+                                     seed=self.seed, progress=progress, corrections=self.corrections)
         self.seconds = time.perf_counter() - start
+        self._result = None
+        self.result()
         return self.labeling
 
     def result(self) -> LabelResult:
-        """The labeled capture and per-marker numbers (no bpy)."""
-        from .mocaplabel import assemble, subject
+        """The labeled capture, per-marker numbers, doubtful stretches and warnings (no bpy)."""
+        from .mocaplabel import assemble, review, subject
 
         if self.labeling is None:
             raise RuntimeError("run() first")
-        labeled = assemble.labeled_capture(self.take.capture, self.model, self.labeling, fill=False)
+        if self._result is not None:
+            return self._result
+        capture = self.take.capture
+        labels, confidence = np.asarray(self.labeling.labels), np.asarray(self.labeling.confidence)
+        labeled = assemble.labeled_capture(capture, self.model, self.labeling, fill=False)
         markers = list(self.model.marker_set.marker_names)
-        share, conf = marker_summary(np.asarray(self.labeling.labels), np.asarray(self.labeling.confidence),
-                                     len(markers))
-        measure = subject.measure_subject(self.model, self.take.capture.points, self.labeling.labels)
-        return LabelResult(labeled=labeled, markers=markers, labeled_share=share, mean_confidence=conf,
-                           seconds=self.seconds, subject=measure)
+        share, conf = marker_summary(labels, confidence, len(markers))
+        measure = subject.measure_subject(self.model, capture.points, labels)
+        # The labeled markers' residuals are their fit errors (assemble): NaN where not labeled.
+        residuals = labeled.residuals[:, :len(markers)].astype(np.float64)
+        fit = np.where(residuals > 0, residuals, np.nan)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # a marker never labeled: NaN
+            fit_error = np.nanmedian(fit, axis=0) if len(fit) else np.full(len(markers), np.nan)
+        present = capture.present()
+        stretches = review.doubtful_stretches(markers, labels, confidence, present, fit)
+        run_warnings = review.assess(labels, confidence, present, fit)
+        self._result = LabelResult(labeled=labeled, markers=markers, labeled_share=share, mean_confidence=conf,
+                                   seconds=self.seconds, subject=measure, fit_error=fit_error,
+                                   stretches=stretches, warnings=run_warnings, corrections=len(self.corrections))
+        return self._result
 
-    def write(self, scene, armature: bool = True, name: str | None = None) -> LabelResult:
-        """Writes the labeled empties (and the animated armature) as new objects."""
+    def write(self, scene, armature: bool = True, name: str | None = None, into=None,
+              replace=None) -> LabelResult:
+        """Writes the labeled empties (and the animated armature) as new objects, both in the
+        collection `into` (default: the scene's), after removing `replace` (the earlier result of
+        the same source: its labeled collection and armature, scene_write.remove_result)."""
         from . import scene_write
 
         self._check_rig_alive()  # before writing anything, so a failure leaves nothing half done
         result = self.result()
+        if replace is not None:
+            scene_write.remove_result(*replace)
         name = name or self.take.name
         labeled = result.markers_only()
         confidence = labeled.confidence if labeled.confidence is not None else \
@@ -243,12 +282,14 @@ class LabelJob:
         confidence = np.clip(confidence, 0.0, 1.0).astype(np.float32)
         times = self.take.times
         result.collection = scene_write.write_labeled_empties(scene, labeled, confidence, times,
-                                                              f"{name} labeled")
+                                                              f"{name} labeled", parent=into)
         remember_timing(result.collection, self.take)
         result.collection[PROP_SUBJECT] = json.dumps(result.subject.as_dict())
+        result.collection[PROP_SOURCE] = self.take.name
         if armature:
             result.armature = scene_write.write_armature_animation(scene, self.rig, self.model, labeled,
-                                                                   times, f"{name} skeleton")
+                                                                   times, f"{name} skeleton", into=into)
+            result.armature[PROP_SOURCE] = self.take.name
         return result
 
 

@@ -69,7 +69,7 @@ def params_group(method: str) -> type:
     for row in native_table(params):
         name, default = row["name"], row["default"]
         label = name.replace("_", " ").capitalize()
-        doc = f"{row['help'][:1].upper()}{row['help'][1:]} ({row['range']})"[:400]
+        doc = f"{row['help'][:1].upper()}{row['help'][1:].rstrip('.')}. Range {row['range']}"
         if row["type"] == "bool":
             annotations[name] = BoolProperty(name=label, description=doc, default=default)
         elif row["type"] == "int":
@@ -96,10 +96,40 @@ class MOCAPLABEL_PG_marker_result(PropertyGroup):
                                  "identified", subtype="PERCENTAGE", min=0.0, max=100.0)
     mean_confidence: FloatProperty(name="Confidence", description="Mean confidence of the marker's labels "
                                    "over the frames it was identified", min=0.0, max=1.0)
+    fit_error: FloatProperty(name="Fit error", description="Median over its labeled frames of how far the "
+                             "marker is from where the subject's segments put it (mm); a right label is "
+                             "off by noise and skin slide, an exchanged one by its segment's size",
+                             min=-1.0)  # -1: never labeled
+    doubtful: IntProperty(name="Doubtful", description="Stretches of frames where the marker's labels are "
+                          "doubtful (a label change, a poor fit, a low confidence)", min=0)
+
+
+class MOCAPLABEL_PG_stretch(PropertyGroup):
+    """Frames of the last run where one marker's labels are doubtful."""
+
+    marker: StringProperty(name="Marker")
+    frame_start: IntProperty(name="From", description="First scene frame of the stretch")
+    frame_end: IntProperty(name="To", description="Last scene frame of the stretch")
+    reasons: StringProperty(name="Why", description="What makes the stretch doubtful")
+    markers: StringProperty(name="Markers", description="The markers involved, comma-separated")
+
+
+class MOCAPLABEL_PG_correction(PropertyGroup):
+    """A correction the next run holds: from `row` on, the point `column` is `label`."""
+
+    row: IntProperty(name="Sample", description="Row of the source take (0-based) from which it holds", min=0)
+    frame: FloatProperty(name="Frame", description="The scene frame of that row")
+    column: StringProperty(name="Point", description="The source point (trajectory) corrected")
+    label: StringProperty(name="Label", description="The marker it is; empty: no marker (a ghost)")
 
 
 def _is_armature(_self, obj):
     return obj.type == "ARMATURE"
+
+
+def _can_be_source(_self, obj):
+    """Objects that can hold unlabeled markers: empties, imported point armatures, point-cache meshes."""
+    return obj.type in {"EMPTY", "ARMATURE", "MESH"}
 
 
 class MOCAPLABEL_PG_settings(PropertyGroup):
@@ -114,9 +144,9 @@ class MOCAPLABEL_PG_settings(PropertyGroup):
     )
     source_collection: PointerProperty(name="Source", type=bpy.types.Collection,
                                        description="The unlabeled markers: a collection of empties")
-    source_object: PointerProperty(name="Source", type=bpy.types.Object,
-                                   description="The unlabeled markers: an empty, a C3D armature or a "
-                                   "point-cache mesh")
+    source_object: PointerProperty(name="Source", type=bpy.types.Object, poll=_can_be_source,
+                                   description="The unlabeled markers: an empty, a C3D armature (as "
+                                   "io_anim_c3d imports it) or a point-cache mesh")
     template_kind: EnumProperty(
         name="Template",
         items=(("RIG", "Rig", "An armature in rest pose with marker empties parented to its bones"),
@@ -144,7 +174,14 @@ class MOCAPLABEL_PG_settings(PropertyGroup):
 
     # The last run, kept so the panel can show it after redraws and reloads.
     results: CollectionProperty(type=MOCAPLABEL_PG_marker_result)
-    results_index: IntProperty()
+    results_index: IntProperty(name="Marker", description="The marker whose doubtful stretches are listed")
+    stretches: CollectionProperty(type=MOCAPLABEL_PG_stretch)
+    # Newline-separated reasons the last run is poor (mocaplabel.review.run_warnings); empty when it is not.
+    result_warnings: StringProperty(name="Warnings")
+    # Corrections of the source `corrections_source`, held by the next run of that source.
+    corrections: CollectionProperty(type=MOCAPLABEL_PG_correction)
+    corrections_index: IntProperty()
+    corrections_source: StringProperty(name="Corrected source")
     result_summary: StringProperty(name="Summary")
     result_subject: StringProperty(name="Subject", description="The subject's size as the labeled take measures "
                                    "it, relative to the template's")
@@ -158,6 +195,12 @@ class MOCAPLABEL_PG_settings(PropertyGroup):
         """The chosen source datablock, or None."""
         return self.source_collection if self.source_kind == "COLLECTION" else self.source_object
 
+    def held_corrections(self, source_name: str) -> list[tuple]:
+        """The corrections for a source as LabelJob takes them (none for another source)."""
+        if source_name != self.corrections_source:
+            return []
+        return [(c.row, c.column, c.label or None) for c in self.corrections]
+
     def method_params(self) -> dict:
         """The chosen method's parameters by native name (for labeling.make_params)."""
         group = getattr(self, self.method)
@@ -168,6 +211,8 @@ classes = (
     MOCAPLABEL_PG_som_params,
     MOCAPLABEL_PG_robust_params,
     MOCAPLABEL_PG_marker_result,
+    MOCAPLABEL_PG_stretch,
+    MOCAPLABEL_PG_correction,
     MOCAPLABEL_PG_settings,
 )
 

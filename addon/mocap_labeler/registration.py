@@ -6,12 +6,13 @@ from __future__ import annotations
 import bpy
 from bpy.props import PointerProperty
 
-from . import ops_io, ops_label, ops_template, panels, properties
+from . import ops_correct, ops_io, ops_label, ops_template, panels, properties
 
 classes = (
     *properties.classes,
     *ops_label.classes,
     *ops_template.classes,
+    *ops_correct.classes,
     *ops_io.classes,
     *panels.classes,
 )

@@ -93,18 +93,40 @@ def _point_segment_distance(p, a, b) -> float:
     return float(np.linalg.norm(p - (a + t * ab)))
 
 
-def create_marker_template(scene, source, rig, frame) -> list:
+def fullest_row(capture: Capture, markerset: MarkerSet) -> int:
+    """The row of a labeled capture that sees the most of the set's markers (the first such)."""
+    columns = [c for c, label in enumerate(capture.labels) if label in set(markerset.marker_names)]
+    if not columns:
+        raise ValueError(f"the capture has none of the markers of {markerset.name}")
+    return int(np.argmax(capture.present()[:, columns].sum(axis=1)))
+
+
+def create_marker_template(scene, source, rig, frame, markerset: MarkerSet | None = None):
     """Parents each labeled marker of `source` (a Capture, or a scene source
     read with capture_from_source) to the nearest bone of `rig` as posed now,
     as new empties named by label in a new collection "<rig> Markers".
 
     frame: the Capture row, or the scene frame for a scene source; markers not
     seen there use their nearest seen sample; never-seen ones are skipped.
-    Returns the new empties. The rig itself is not changed.
+    markerset: when given, only its markers are made (a static trial often
+    carries more: calibration markers, a medial knee), and a marker of the set
+    goes to its own segment's bone when the rig has one.
+    Returns (the new empties, the labels left out as not in the set). The rig
+    itself is not changed.
     """
     if rig is None or rig.type != "ARMATURE" or len(rig.data.bones) == 0:
         raise ValueError("the template rig must be an armature with bones")
     positions, labels = _sample(source, scene, frame)
+    left_out = []
+    segment_of = {}
+    if markerset is not None:
+        wanted = set(markerset.marker_names)
+        left_out = [label for label in labels if label not in wanted]
+        segment_of = {m: markerset.segment_names[s] for m, s in zip(markerset.marker_names, markerset.marker_segments)}
+        missing = [m for m in markerset.marker_names if m not in labels]
+        if missing:
+            raise ValueError(f"the labeled markers lack {', '.join(missing)} of the marker set "
+                             f"{markerset.name}")
     bpy.context.view_layer.update()  # the pose as it is now
     bones = list(rig.data.bones)
     mw = rig.matrix_world
@@ -113,11 +135,14 @@ def create_marker_template(scene, source, rig, frame) -> list:
     collection = bpy.data.collections.new(f"{rig.name} Markers")
     scene.collection.children.link(collection)
     created = []
+    names = [b.name for b in bones]
     for label, p in zip(labels, positions):
-        if not np.isfinite(p).all():
+        if not np.isfinite(p).all() or label in left_out:
             continue
-        nearest = min(range(len(bones)), key=lambda i: _point_segment_distance(p, *segments[i]))
-        bone = bones[nearest]
+        if segment_of.get(label) in names:
+            bone = bones[names.index(segment_of[label])]
+        else:
+            bone = bones[min(range(len(bones)), key=lambda i: _point_segment_distance(p, *segments[i]))]
         ob = bpy.data.objects.new(label, None)
         ob.empty_display_size = 0.015
         ob[PROP_LABEL] = label
@@ -129,8 +154,9 @@ def create_marker_template(scene, source, rig, frame) -> list:
         ob.matrix_basis = _bone_tail_frame(rig, bone, pose=True).inverted() @ Matrix.Translation(p.tolist())
         created.append(ob)
     if not created:
+        bpy.data.collections.remove(collection)
         raise ValueError("no labeled marker is seen, so there is nothing to attach to the rig")
-    return created
+    return created, left_out
 
 
 def create_rig_from_markers(scene, source, markerset: MarkerSet, frame, name: str | None = None):

@@ -89,6 +89,39 @@ def find_source(scene, name: str):
     raise ValueError(f"the scene has no object or collection named '{name}'")
 
 
+def looks_like_source(ob) -> bool:
+    """Whether an object can be a source without reading it: an animated empty, an imported
+    point armature (bones without parents, as io_anim_c3d makes them) or a mesh with a point
+    cache. The labeled output is not a source to offer."""
+    if ob is None or ob.get("mocap_labeled"):
+        return False
+    if any("mocaplabel_source" in c.keys() for c in ob.users_collection):  # a labeled result's empty
+        return False
+    if PROP_POINT_CACHE in ob.keys():
+        return True
+    if ob.type == "EMPTY":
+        return ob.animation_data is not None
+    if ob.type == "ARMATURE":
+        bones = ob.data.bones
+        return len(bones) > 0 and all(b.parent is None for b in bones) and ob.animation_data is not None
+    if ob.type == "MESH":
+        return any(m.type == "MESH_CACHE" for m in ob.modifiers)
+    return False
+
+
+def parent_collection(scene, source):
+    """The collection holding a source (where its results go beside it): a collection's parent
+    in the scene, an object's first collection of the scene; else the scene's collection."""
+    if isinstance(source, bpy.types.Collection):
+        for parent in [scene.collection, *scene.collection.children_recursive]:
+            if source.name in parent.children:
+                return parent
+        return scene.collection
+    inside = [c for c in getattr(source, "users_collection", ())
+              if c == scene.collection or c in scene.collection.children_recursive]
+    return inside[0] if inside else scene.collection
+
+
 def capture_from_source(source, scene) -> tuple[Capture, SourceInfo]:
     """Reads a source (see the module docstring) into (Capture, SourceInfo).
 
@@ -99,7 +132,9 @@ def capture_from_source(source, scene) -> tuple[Capture, SourceInfo]:
     if isinstance(source, bpy.types.Collection):
         empties = _empties_of(source.all_objects)
         if not empties:
-            raise ValueError(f"the collection '{source.name}' holds no empties")
+            raise ValueError(f"the collection '{source.name}' holds no empties; an armature imported by "
+                             "io_anim_c3d (File > Import > C3D) is a source too: set the source kind to "
+                             "Object and pick it")
         return _read_empties(empties, scene, source.name, fps)
     if isinstance(source, (list, tuple)):
         empties = _empties_of(source)

@@ -48,8 +48,9 @@ def _times_for(scene, frames: int, rate: float, times) -> np.ndarray:
 
 
 def write_labeled_empties(scene, labeled: Capture, confidence=None, times=None,
-                          collection_name: str = "Labeled markers"):
-    """New collection `collection_name` under the scene with one empty per
+                          collection_name: str = "Labeled markers", parent=None):
+    """New collection `collection_name` under `parent` (default: the scene's
+    collection) with one empty per
     column of `labeled` (named by its label; Blender adds .001 on a clash, the
     exact label is kept in the `mocap_label` property).
 
@@ -70,7 +71,7 @@ def write_labeled_empties(scene, labeled: Capture, confidence=None, times=None,
     points = _z_up(labeled.points, labeled.up_axis)
     seen = np.isfinite(points).all(axis=2)
     collection = bpy.data.collections.new(collection_name)
-    scene.collection.children.link(collection)
+    (parent or scene.collection).children.link(collection)
     for c, label in enumerate(labeled.labels):
         ob = bpy.data.objects.new(label, None)
         ob.empty_display_size = 0.02
@@ -288,7 +289,8 @@ def _parents_first(bones) -> list:
     return out
 
 
-def write_armature_animation(scene, template_rig, model, labeled, times=None, name: str = "Labeled rig"):
+def write_armature_animation(scene, template_rig, model, labeled, times=None, name: str = "Labeled rig",
+                             into=None):
     """A NEW armature object animated so its skeleton follows the labeled markers.
 
     template_rig: the user's rig (copied with its data; the original is never
@@ -300,7 +302,8 @@ def write_armature_animation(scene, template_rig, model, labeled, times=None, na
     times: (F,) scene frames; None maps the capture rate onto the scene fps.
     Every bone whose segment has markers gets location and quaternion keys at
     every time; the copy's bone constraints are turned off so nothing pulls
-    the bones off the markers. Returns the new object.
+    the bones off the markers. The object goes into the collection `into`
+    (default: the scene's). Returns the new object.
     """
     positions = _marker_positions(model, labeled)
     rate = labeled.rate if isinstance(labeled, Capture) else None
@@ -347,4 +350,37 @@ def write_armature_animation(scene, template_rig, model, labeled, times=None, na
         for axis in range(4):
             write_keys(writer.new_fcurve(f"{path}.rotation_quaternion", axis, bone.name), times, quat[:, axis])
     rig["mocap_labeled"] = True
+    if into is not None and into != scene.collection:
+        into.objects.link(rig)
+        scene.collection.objects.unlink(rig)
     return rig
+
+
+def remove_result(collection, armature) -> None:
+    """Removes an earlier labeling result: the labeled collection with its empties, the
+    armature with its data, and the actions only they used (either may be None or already
+    deleted by the user)."""
+    actions, obs = [], []
+    for ob in ([] if not _alive(collection) else list(collection.objects)) + ([armature] if _alive(armature) else []):
+        if ob.animation_data is not None and ob.animation_data.action is not None:
+            actions.append(ob.animation_data.action)
+        obs.append(ob)
+    data = [ob.data for ob in obs if ob.type == "ARMATURE"]
+    for ob in obs:
+        bpy.data.objects.remove(ob, do_unlink=True)
+    if _alive(collection):
+        bpy.data.collections.remove(collection)
+    for block, store in [(d, bpy.data.armatures) for d in data] + [(a, bpy.data.actions) for a in actions]:
+        if block.users == 0:
+            store.remove(block)
+
+
+def _alive(block) -> bool:
+    """Whether a datablock reference still points at something (the user may have deleted it)."""
+    if block is None:
+        return False
+    try:
+        block.name
+    except ReferenceError:
+        return False
+    return True

@@ -141,3 +141,79 @@ def test_real_walk_labeled_from_its_static_trial(user_scripts, tmp_path):
         right += int((np.linalg.norm(labeled.points[both, m] - source.points[both, c], axis=1) < 2e-3).sum())
         total += int(seen.sum())
     assert right / total > 0.9, f"{right / total:.1%} of the lab's samples labeled as the lab did"
+
+
+def write_static(folder, take, extra: int = 1):
+    """A labeled static trial of the synthetic subject (its T-pose frames) with `extra` markers the
+    marker set does not name, as a C3D; and the bare marker set (no rest positions) as JSON."""
+    from mocap_labeler.mocaplabel import Capture, io, synthetic
+
+    static = take.truth[:20]
+    points = np.concatenate([static, static[:, :extra] + 0.05], axis=1).astype(np.float32)
+    labels = list(take.markerset.marker_names) + [f"EXTRA{i}" for i in range(extra)]
+    path, markerset = folder / "static.c3d", folder / "set.json"
+    io.write_capture(str(path), Capture(points, labels, 60.0))
+    synthetic.write_markerset_json(str(markerset), "full", with_rest=False)
+    return path, markerset
+
+
+def test_make_rig_then_label_against_it(user_scripts, tmp_path):
+    """The batch rig route: make-rig writes a template rig of the set's markers only (naming the
+    one left out), and label --rig uses it as well as the file route does."""
+    take, take_path, _template = write_raw_take(tmp_path, frames=90, seed=3, gap_share=0.03)
+    static, markerset = write_static(tmp_path, take)
+    rig_blend = tmp_path / "rig.blend"
+    done = run_batch(["make-rig", str(static), "--markerset", str(markerset), "-o", str(rig_blend),
+                      "--name", "Subject"], user_scripts)
+    assert done.returncode == 0, done.stderr
+    assert "left out (not in the marker set): EXTRA0" in done.stdout
+    objects, _collections = blend_contents(rig_blend)
+    assert "Subject" in objects and "EXTRA0" not in objects
+    assert set(take.markerset.marker_names) <= objects
+    out, c3d = tmp_path / "out.blend", tmp_path / "labeled.c3d"
+    done = run_batch(["label", str(take_path), "--scene", str(rig_blend), "--rig", "Subject", "-o", str(out),
+                      "--export", str(c3d)], user_scripts, cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    from mocap_labeler.mocaplabel import io
+
+    labeled = io.read_capture(str(c3d))  # in the rig's marker order
+    assert sorted(labeled.labels) == sorted(take.markerset.marker_names)
+    truth = take.truth[:, [list(take.markerset.marker_names).index(m) for m in labeled.labels]]
+    seen = labeled.present()
+    assert (np.linalg.norm(labeled.points[seen] - truth[seen], axis=1) < 1e-3).mean() > 0.95
+
+
+def test_label_holds_a_corrections_file(user_scripts, tmp_path):
+    import json
+
+    from mocap_labeler.mocaplabel import io
+
+    take, take_path, template = write_raw_take(tmp_path, frames=90, seed=3)
+    raw = io.read_capture(str(take_path))
+    column = int(np.flatnonzero(raw.present()[30])[0])
+    names = list(take.markerset.marker_names)
+    fix = tmp_path / "fix.json"
+    fix.write_text(json.dumps([{"frame": 30, "column": raw.labels[column], "label": names[5]}]))
+    out, c3d = tmp_path / "out.blend", tmp_path / "labeled.c3d"
+    done = run_batch(["label", str(take_path), "-o", str(out), "--template", str(template), "--export", str(c3d),
+                      "--corrections", str(fix)], user_scripts, cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert "1 correction held" in done.stdout
+    labeled = io.read_capture(str(c3d))
+    np.testing.assert_allclose(labeled.points[30, labeled.labels.index(names[5])], raw.points[30, column],
+                               atol=1e-5)
+
+
+def test_a_poor_result_warns_on_stderr_and_still_succeeds(user_scripts, tmp_path):
+    import json
+
+    take, take_path, template = write_raw_take(tmp_path, frames=90, seed=3)
+    data = json.loads(template.read_text())
+    rng = np.random.default_rng(0)
+    data["rest_positions"] = {m: (np.asarray(p) + rng.normal(0, 0.15, 3)).tolist()
+                              for m, p in data["rest_positions"].items()}
+    template.write_text(json.dumps(data))
+    done = run_batch(["label", str(take_path), "-o", str(tmp_path / "out.blend"), "--template", str(template)],
+                     user_scripts, cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert "mocap_labeler: warning:" in done.stderr

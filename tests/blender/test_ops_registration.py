@@ -52,12 +52,43 @@ def test_method_parameters_mirror_the_native_structs(empty_scene):
         make_params(method, settings.method_params())
 
 
-def test_label_poll_needs_a_source(empty_scene):
+def test_label_poll_needs_a_source_and_a_template(empty_scene):
     assert not bpy.ops.mocaplabel.label.poll()
     col = bpy.data.collections.new("Take")
     empty_scene.collection.children.link(col)
-    empty_scene.mocaplabel.source_collection = col
+    settings = empty_scene.mocaplabel
+    settings.source_collection = col
+    assert not bpy.ops.mocaplabel.label.poll()  # no rig yet
+    settings.rig = bpy.data.objects.new("Rig", bpy.data.armatures.new("Rig"))
     assert bpy.ops.mocaplabel.label.poll()
+    settings.template_kind = "FILE"
+    assert not bpy.ops.mocaplabel.label.poll()
+    settings.markerset_path = "//set.json"
+    assert bpy.ops.mocaplabel.label.poll()
+
+
+def test_polls_say_why_an_operator_is_greyed_out(empty_scene):
+    from mocap_labeler import ops_label, ops_template
+
+    messages = []
+    for cls in (ops_label.MOCAPLABEL_OT_label, ops_template.MOCAPLABEL_OT_create_marker_template,
+                ops_template.MOCAPLABEL_OT_create_rig_from_markers):
+        cls.poll_message_set = staticmethod(messages.append)  # what Blender would show in the tooltip
+        try:
+            assert not cls.poll(bpy.context)
+        finally:
+            del cls.poll_message_set
+    assert len(messages) == 3 and all(len(m) > 20 for m in messages), messages
+    assert "Source" in messages[0] and "Source" in messages[1] and "Source" in messages[2]
+
+
+def test_source_picker_offers_only_what_can_hold_markers(empty_scene):
+    settings = empty_scene.mocaplabel
+    for kind, data, offered in (("EMPTY", None, True), ("ARMATURE", bpy.data.armatures.new("a"), True),
+                                ("MESH", bpy.data.meshes.new("m"), True), ("CAMERA", bpy.data.cameras.new("c"), False),
+                                ("LIGHT", bpy.data.lights.new("l", "POINT"), False)):
+        ob = bpy.data.objects.new(kind, data)
+        assert properties._can_be_source(settings, ob) == offered, kind
 
 
 def test_rig_picker_offers_only_armatures(empty_scene):
@@ -76,7 +107,7 @@ def test_label_without_template_says_what_is_missing(empty_scene, tmp_path):
     with pytest.raises(RuntimeError, match="(?i)choose a template rig"):
         bpy.ops.mocaplabel.label()
     settings.template_kind = "FILE"
-    with pytest.raises(RuntimeError, match="(?i)choose a template: a rig"):
+    with pytest.raises(RuntimeError, match="(?i)choose a static capture and its marker set"):
         bpy.ops.mocaplabel.label()
     settings.markerset_path = str(tmp_path / "set.json")
     (tmp_path / "set.json").write_text('{"segments": {"pelvis": null}, "markers": {"A": "pelvis"}}')

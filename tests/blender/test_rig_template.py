@@ -86,7 +86,7 @@ def test_marker_template_round_trips_through_model_from_rig():
     scene = open_fixture("05_rigless")
     rig, markerset = _rig_from_static(scene)
     static, info = capture_from_source(find_source(scene, "Static"), scene)
-    empties = rig_template.create_marker_template(scene, find_source(scene, "Static"), rig, frame=1)
+    empties, _left_out = rig_template.create_marker_template(scene, find_source(scene, "Static"), rig, frame=1)
     assert len(empties) == len(make_fixtures.marker_names())
     assert all(ob.parent == rig and ob.parent_type == "BONE" for ob in empties)
     model = rig_template.model_from_rig(rig)

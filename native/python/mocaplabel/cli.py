@@ -17,7 +17,7 @@ import time
 
 import numpy as np
 
-from . import _core
+from . import _core, review
 from .assemble import labeled_capture
 from .corrections import load as load_corrections
 from .io import FORMATS, describe, read_capture, write_capture, write_json
@@ -179,6 +179,10 @@ def run_label(args) -> int:
           f"{points} points labeled in {seconds:.1f} s -> {args.output}")
     subject = measure_subject(model, capture.points, labeling.labels)
     print(subject.summary())
+    markers = model.marker_set.marker_count
+    fit = np.where(out.residuals[:, :markers] > 0, out.residuals[:, :markers], np.nan)
+    for message in review.assess(labeling.labels, labeling.confidence, present, fit):
+        print(f"mocaplabel: warning: {message}", file=sys.stderr)
     if args.subject:
         write_json(args.subject, subject.as_dict())
     if args.score:
