@@ -4,7 +4,8 @@ corrections on the bench's worst cells.
     .venv/bin/python bench/corrections.py [--data DIR] [--seeds 3] [--scenarios arm,gaps5,...]
                                           [--most 5] [--jobs N] [--write-results]
 
-Every draw of the lab takes (bench/accuracy.py's takes, scenarios and templates) that the robust
+Every draw of the lab takes (bench/accuracy.py's takes: the OpenSim takes and the C3D samples, with
+their scenarios and templates) that the robust
 labeler labels below 99.5 % right is corrected as an animator would: find the marker with the most
 wrong samples, go to the first frame where it is wrong and say what that point truly is (the cell
 of that frame which involves the marker: its own point, or the point wrongly labeled with it, told
@@ -74,12 +75,14 @@ def measure(args) -> int:
     wall = time.perf_counter()
     names = accuracy.parse_list(args.scenarios, accuracy.SCENARIOS, "scenario")
     kinds = accuracy.parse_list(args.templates, accuracy.TEMPLATES, "template")
-    opensim = args.data / "opensim"
+    opensim, c3d = args.data / "opensim", args.data / "c3d_samples"
     if not (opensim / accuracy.MARKERSET).is_file():
         print(f"no labeled takes at {args.data}: nothing to measure")
         return 0
     accuracy.LOADED.clear()
     accuracy.LOADED.extend(accuracy.opensim_takes(opensim, names))
+    if c3d.is_dir():
+        accuracy.LOADED.extend(accuracy.c3d_takes(c3d, names))
     work = [(i, name, d, kind, args.most) for i, take in enumerate(accuracy.LOADED) for name in names
             for kind in kinds if kind in take.templates for d in range(args.seeds)]
     with concurrent.futures.ProcessPoolExecutor(args.jobs, mp_context=multiprocessing.get_context("fork")) as pool:
