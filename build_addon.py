@@ -105,6 +105,10 @@ def stage(package: pathlib.Path, stage_dir: pathlib.Path) -> tuple[pathlib.Path,
     ignore = shutil.ignore_patterns("__pycache__", "*.pyc")
     shutil.copytree(ADDON_SOURCE, target, ignore=ignore)
     shutil.copytree(package, target / "mocaplabel", ignore=ignore)
+    # The documentation travels with the add-on (Preferences > Documentation opens it).
+    (target / "docs").mkdir()
+    for doc in [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]:
+        shutil.copy2(doc, target / "docs" / doc.name)
 
     version = project_version()
     python, tag, suffix = module_python(target / "mocaplabel")

@@ -10,6 +10,8 @@ then tracks, so a few hundred frames say little about its speed: it is also time
 120 Hz take (--long-frames), in a child process that reports its peak memory beyond the take,
 once without and once with the raw take's fragments (trajectory ids, as a raw C3D gives them:
 they turn on the swap cuts, the rigid-fragment step and the vote), in wall-clock and CPU time.
+Last, a poor fit as a user waits on it: its frames per second, the longest wait between progress
+calls and how fast a cancel stops the labeler.
 """
 
 from __future__ import annotations
@@ -107,6 +109,47 @@ def long_take(frames: int, seed: int) -> None:
                   f"{extra / take_bytes:.2f} x the take's points ({take_bytes / 2**20:.0f} MiB)")
 
 
+def responsiveness(seed: int) -> None:
+    """What a user waiting on a poor fit sees: a 3000-frame 120 Hz cartwheel with 5 % gaps labeled
+    from another build's T-pose (the slowest kind of take: many free fragments to judge). Its
+    frames per second, the longest wait between two progress calls, and how long a cancel takes
+    to stop the labeler when asked at five moments spread over the run."""
+    import threading
+
+    from mocaplabel import labeling
+
+    take = synthetic.make_take("full", frames=3000, rate=120.0, seed=1, motion="cartwheel", build=7)
+    other = synthetic.make_take("full", frames=1, rate=120.0, seed=1, build=8).model
+    raw = scenarios.make_raw(scenarios.random_gaps(take.truth, 0.05, rng=np.random.default_rng(seed)), rng=2)
+    stamps = []
+    start = time.perf_counter()
+    labeling.label_points(other, raw.points, fragments=raw.fragments,
+                          progress=lambda done, total: stamps.append(time.perf_counter()))
+    seconds = time.perf_counter() - start
+    waits = np.diff([start] + stamps)
+    latencies = []
+    for share in (0.1, 0.3, 0.5, 0.7, 0.9):
+        asked = {}
+
+        def progress(done, total):
+            return "at" not in asked
+
+        def cancel_later():
+            time.sleep(share * seconds)
+            asked["at"] = time.perf_counter()
+
+        timer = threading.Thread(target=cancel_later)
+        timer.start()
+        try:
+            labeling.label_points(other, raw.points, fragments=raw.fragments, progress=progress)
+        except _core.Cancelled:
+            latencies.append(time.perf_counter() - asked["at"])
+        timer.join()
+    print(f"robust on a poor fit (3000-frame cartwheel, 5 % gaps, another build's template): {seconds:.2f} s, "
+          f"{3000 / seconds:.0f} frames/s; longest wait between progress calls {1000 * waits.max():.0f} ms; "
+          f"a cancel stops it within {1000 * max(latencies):.0f} ms (worst of {len(latencies)} cancels)")
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=180, help="frames of the take (60 of them T-pose)")
@@ -136,6 +179,7 @@ def measure(args) -> int:
         print(f"{name:<24}{args.frames:>8}{seconds:>10.3f}{fps:>12.1f}{fps / first:>10.3g}")
     if args.long_frames > 0:
         long_take(args.long_frames, args.seed)
+    responsiveness(args.seed)
     return 0
 
 

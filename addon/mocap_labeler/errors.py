@@ -10,8 +10,17 @@ from .mocaplabel import Cancelled, MocapError
 USER_ERRORS = (ValueError, MocapError, OSError, KeyError, ReferenceError)
 
 
+# The last error told to the user, for the problem report (preferences.py).
+LAST_MESSAGE = {"text": ""}
+
+
 def user_message(error: BaseException) -> str:
-    """The error as a sentence for the report bar or stderr."""
+    """The error as a sentence for the report bar or stderr (kept as the last one told)."""
+    LAST_MESSAGE["text"] = _sentence(error)
+    return LAST_MESSAGE["text"]
+
+
+def _sentence(error: BaseException) -> str:
     if isinstance(error, Cancelled):
         return "labeling cancelled"
     if isinstance(error, FileNotFoundError):

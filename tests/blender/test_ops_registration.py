@@ -132,3 +132,17 @@ def test_unregister_and_register_again_keeps_working():
     addon_utils.enable("mocap_labeler", default_set=True, handle_error=None)
     assert hasattr(bpy.types.Scene, "mocaplabel")
     assert getattr(bpy.types, "MOCAPLABEL_PT_main", None) is not None
+
+
+def test_preferences_point_to_the_bundled_docs_and_copy_a_problem_report():
+    from mocap_labeler import preferences
+    from mocap_labeler.errors import user_message
+
+    assert preferences.os.path.isfile(preferences.os.path.join(preferences.DOCS, "README.md"))
+    assert preferences.os.path.isfile(preferences.os.path.join(preferences.DOCS, "corrections.md"))
+    user_message(ValueError("the rig has no marker empties"))
+    report = preferences.problem_report()
+    assert "Mocap Labeler" in report and bpy.app.version_string in report
+    assert "last error: The rig has no marker empties" in report
+    assert bpy.ops.mocaplabel.copy_problem_report() == {"FINISHED"}
+    assert bpy.context.window_manager.clipboard == report or bpy.app.background  # no clipboard headless
