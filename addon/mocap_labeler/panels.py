@@ -164,16 +164,20 @@ def wrap(text: str, width: int) -> list[str]:
     return lines + ([line] if line else [])
 
 
-class MOCAPLABEL_PT_results(_MocapPanel, bpy.types.Panel):
-    """The last run"""
-
-    bl_label = "Results"
-    bl_parent_id = "MOCAPLABEL_PT_main"
+class _AfterRun:
+    """A panel shown once a run left results."""
 
     @classmethod
     def poll(cls, context):
         settings = getattr(context.scene, "mocaplabel", None)
         return settings is not None and bool(settings.result_summary)
+
+
+class MOCAPLABEL_PT_results(_AfterRun, _MocapPanel, bpy.types.Panel):
+    """The last run"""
+
+    bl_label = "Results"
+    bl_parent_id = "MOCAPLABEL_PT_main"
 
     def draw(self, context):
         settings = context.scene.mocaplabel
@@ -223,18 +227,13 @@ class MOCAPLABEL_PT_corrections(_MocapPanel, bpy.types.Panel):
         layout.operator(MOCAPLABEL_OT_label.bl_idname, text=f"Relabel with Corrections ({held})", icon="FILE_REFRESH")
 
 
-class MOCAPLABEL_PT_results_properties(bpy.types.Panel):
+class MOCAPLABEL_PT_results_properties(_AfterRun, bpy.types.Panel):
     """Every marker of the last run and its doubtful stretches (Properties > Scene)"""
 
     bl_label = "Mocap Labeler Results"
     bl_space_type = "PROPERTIES"
     bl_region_type = "WINDOW"
     bl_context = "scene"
-
-    @classmethod
-    def poll(cls, context):
-        settings = getattr(context.scene, "mocaplabel", None)
-        return settings is not None and bool(settings.result_summary)
 
     def draw(self, context):
         settings = context.scene.mocaplabel

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
+#include "mocaplabel/core/corrections.hpp"
 #include "robust/body_model.hpp"
 #include "robust/subject_geometry.hpp"
 #include "test_robust_figure.hpp"
@@ -109,6 +110,46 @@ TEST(RobustJointSpread, AnInSegmentLabelOnADriftingPointStrays) {
   EXPECT_GT(spread(0, 1), 0.03);  // tr1-tr2: the drifting label
   EXPECT_GT(spread(1, 2), 0.0);
   EXPECT_EQ(spread(0, 3), 0.0);  // across the joint: not an in-segment distance
+}
+
+}  // namespace
+}  // namespace mocaplabel::robust
+
+namespace mocaplabel::robust {
+namespace {
+
+// Frames the user corrected measure the segment alone: the left thigh
+// (tl1..tl3, markers 9-11) labeled with tl1 and tl3 exchanged in 40 of 60
+// frames, right and corrected in the other 20, is measured as it is, not as
+// the majority of its labels says.
+TEST(RobustSubjectGeometry, ASegmentTheUserCorrectedIsMeasuredOnTheCorrectedFrames) {
+  const SkeletonModel model = figure();
+  const Index frames = 60, points = model.marker_count();
+  const Eigen::MatrixX3d rest = model.rest();
+  std::vector<float> xyz(static_cast<size_t>(frames * points * 3));
+  std::vector<std::int32_t> labels(static_cast<size_t>(frames * points));
+  std::vector<std::int32_t> forced(labels.size(), ForcedLabels::kFree);
+  std::vector<float> conf(labels.size(), 1.0f);
+  for (Index f = 0; f < frames; ++f)
+    for (Index m = 0; m < points; ++m) {
+      for (int k = 0; k < 3; ++k) xyz[static_cast<size_t>((f * points + m) * 3 + k)] = static_cast<float>(rest(m, k));
+      const bool exchanged = f < 40 && (m == 9 || m == 11);
+      labels[static_cast<size_t>(f * points + m)] = static_cast<std::int32_t>(exchanged ? 20 - m : m);
+      if (f >= 40 && m == 9) forced[static_cast<size_t>(f * points + m)] = 9;
+    }
+  const PointFrames take{xyz.data(), frames, points};
+  const auto thigh_length = [](const BodyModel& body) {
+    for (const auto& s : body.fit_sets())
+      if (s.markers.front() == 9) return s.lengths(0, 1);  // tl1-tl2
+    return -1.0;
+  };
+  const double truth = (rest.row(9) - rest.row(10)).norm(), exchanged = (rest.row(11) - rest.row(10)).norm();
+  ASSERT_GT(std::abs(truth - exchanged), 0.01);
+  BodyModel by_majority(model), by_corrections(model);
+  measure_subject_geometry(by_majority, take, labels.data(), conf.data(), 0.5f);
+  measure_subject_geometry(by_corrections, take, labels.data(), conf.data(), 0.5f, forced.data());
+  EXPECT_NEAR(thigh_length(by_majority), exchanged, 1e-6);
+  EXPECT_NEAR(thigh_length(by_corrections), truth, 1e-6);
 }
 
 }  // namespace
