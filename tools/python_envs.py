@@ -135,7 +135,7 @@ def build_project_venv() -> None:
     if python is None:
         raise SystemExit(f"Python {PROJECT_PYTHON} with venv is needed (pyenv or Debian's python{PROJECT_PYTHON})")
     env_python = ensure_venv(PROJECT_VENV, python)
-    install_project(env_python, "[test]", {"MOCAPLABEL_BUILD_TESTS": "ON"}, build_dir=NATIVE_BUILD)
+    install_project(env_python, "[test,batch]", {"MOCAPLABEL_BUILD_TESTS": "ON"}, build_dir=NATIVE_BUILD)
 
 
 if __name__ == "__main__":

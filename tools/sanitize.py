@@ -82,9 +82,11 @@ def run_ctest(build: pathlib.Path) -> bool:
 
 def run_pytest(build: pathlib.Path) -> bool:
     # Not the tests that read our files with ezc3d: its own extension frees with free() what it
-    # allocated with new[], which the preloaded ASan runtime reports as theirs, not ours.
+    # allocated with new[], which the preloaded ASan runtime reports as theirs, not ours. Not the
+    # Dask batch either: its scheduler and workers are other processes (the labeling they run is
+    # the same native code the other tests cover here).
     cmd = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-k", "not ezc3d",
-           str(ROOT / "tests" / "python")]
+           "--ignore", str(ROOT / "tests" / "python" / "test_batch.py"), str(ROOT / "tests" / "python")]
     return subprocess.call(cmd, cwd=ROOT, env=python_environment(build)) == 0
 
 

@@ -21,7 +21,7 @@ from . import _core, review
 from .assemble import labeled_capture
 from .corrections import load as load_corrections
 from .io import FORMATS, describe, read_capture, write_capture, write_json
-from .labeling import DEFAULT_METHOD, METHODS, label_points
+from .labeling import DEFAULT_METHOD, METHODS, label_points, make_params
 from .markerset import load_markerset
 from .progress_bar import ProgressBar
 from .subject import measure_subject
@@ -109,9 +109,61 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--markerset", help="keep only this set's markers (default: every column)")
     p.set_defaults(run=run_strip)
 
+    p = sub.add_parser("batch", help="label every take under folders, files or globs on a Dask cluster "
+                       "(docs/batch.md)")
+    p.add_argument("inputs", nargs="+", metavar="INPUT", help="folders (searched recursively), files or globs")
+    p.add_argument("-o", "--output", required=True, metavar="OUTDIR",
+                   help="where the labeled takes go, with their relative paths, and summary.csv/.html")
+    p.add_argument("--template", required=True, help="as for label: a labeled static capture or a marker-set JSON")
+    p.add_argument("--markerset", help="marker-set JSON (needed unless --template is one)")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="a running Dask scheduler (tcp://HOST:PORT); default: a local cluster on this machine")
+    p.add_argument("--workers", type=int, help="worker processes of the local cluster (default: one per core)")
+    p.add_argument("--pattern", action="append", metavar="GLOB",
+                   help="file names to take from folders (repeatable; default: *.c3d and *.trc)")
+    p.add_argument("--format", choices=("c3d", "trc"), help="output format (default: each input's)")
+    p.add_argument("--force", action="store_true", help="label again takes an earlier run finished")
+    p.add_argument("--blend", action="store_true", help="also write a labeled .blend per take with the Blender "
+                   "add-on, where the workers have Blender")
+    p.add_argument("--method", choices=METHODS, default=DEFAULT_METHOD, help=f"default {DEFAULT_METHOD}")
+    p.add_argument("--param", action="append", default=[], metavar="KEY=VALUE", help="a parameter of the method")
+    p.add_argument("--fill", action="store_true", help="fill gaps (flagged as filled: residual 0)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--z-up", action="store_true", help="turn Y-up takes and template Z-up first")
+    p.add_argument("--rate", type=float, help="rate in Hz for inputs that do not store it (PC2)")
+    p.set_defaults(run=run_batch)
+
     p = sub.add_parser("demo", help="label the embedded synthetic sample and print the accuracy")
     p.set_defaults(run=run_demo)
     return parser
+
+
+def run_batch(args) -> int:
+    """Exit status 1 when any take failed (each is in the summary with its error)."""
+    from .batch import run as batch_run  # noqa: PLC0415 (imports Dask)
+    from .batch.label_take import LabelOptions  # noqa: PLC0415
+    from .batch.takes import DEFAULT_PATTERNS, find_takes  # noqa: PLC0415
+
+    params = parse_params(args.param)
+    make_params(args.method, params)  # a wrong parameter fails here, not on every worker
+    for path in (args.template, args.markerset):
+        if path and not os.path.isfile(path):
+            raise BadInput(f"no such file: {path}")
+    takes = find_takes(args.inputs, args.output, args.pattern or DEFAULT_PATTERNS, args.format)
+    if not takes:
+        raise BadInput(f"no takes matching {', '.join(args.pattern or DEFAULT_PATTERNS)} under "
+                       f"{', '.join(args.inputs)}")
+    options = LabelOptions(os.path.abspath(args.template),
+                           os.path.abspath(args.markerset) if args.markerset else None, args.method,
+                           tuple(sorted(params.items())), args.fill, args.seed, args.z_up, args.rate)
+    rows = batch_run.run(takes, options, args.output, scheduler=args.scheduler, workers=args.workers,
+                         force=args.force, blend=args.blend)
+    failed = [r for r in rows if r.get("status") != "ok"]
+    print(f"{len(rows) - len(failed)} of {len(rows)} takes labeled; summary: "
+          f"{os.path.join(os.path.abspath(args.output), 'summary.html')}")
+    for row in failed:
+        print(f"mocaplabel: failed: {row['path']}: {row.get('error', '')}", file=sys.stderr)
+    return 1 if failed else 0
 
 
 def run_info(args) -> int:
