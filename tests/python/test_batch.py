@@ -167,3 +167,49 @@ c = Client("{address}", timeout=5); import sys; sys.exit(len(c.scheduler_info()[
                 p.wait(timeout=20)
             except subprocess.TimeoutExpired:
                 os.killpg(p.pid, signal.SIGKILL)
+
+
+def blender_with_our_python():
+    """Debian's `blender` when its Python is this one (the add-on staged from this environment's
+    package loads there), else None."""
+    import shutil
+
+    blender = shutil.which("blender")
+    if blender is None:
+        return None
+    done = subprocess.run([blender, "-b", "--factory-startup", "--python-expr",
+                           "import sys; print('PY', *sys.version_info[:2])"], capture_output=True, text=True,
+                          timeout=120)
+    ours = f"PY {sys.version_info[0]} {sys.version_info[1]}"
+    return blender if ours in done.stdout else None
+
+
+def test_blend_writes_a_labeled_blend_per_take_where_blender_is(tmp_path):
+    blender = blender_with_our_python()
+    if blender is None:
+        pytest.skip("no Blender running this Python here")
+    root = pathlib.Path(__file__).resolve().parents[2]
+    sys.path.insert(0, str(root))
+    sys.path.insert(0, str(root / "tools"))
+    import build_addon
+    from mocaplabel import __file__ as package_init
+
+    folder, _info = build_addon.stage(pathlib.Path(package_init).parent, tmp_path / "stage")
+    addons = tmp_path / "user" / "addons"
+    addons.mkdir(parents=True)
+    folder.rename(addons / folder.name)
+    archive = tmp_path / "archive"
+    truths, template = write_archive(archive, 2, frames=120)
+    out = tmp_path / "out"
+    env = dict(os.environ, BLENDER_USER_SCRIPTS=str(tmp_path / "user"), MOCAPLABEL_BLENDER=blender)
+    done = batch(archive, "-o", out, "--template", template, "--workers", "1", "--blend", env=env)
+    assert done.returncode == 0, done.stderr + done.stdout
+    rows = rows_of(out)
+    for relative in truths:
+        blend = (out / relative).with_suffix(".blend")
+        assert rows[relative]["blend"] == str(blend) and blend.is_file()
+    # no Blender: the takes are labeled, the .blend skipped and said so
+    env = dict(os.environ, PATH="/nonexistent", MOCAPLABEL_BLENDER="")
+    done = batch(archive, "-o", tmp_path / "out2", "--template", template, "--workers", "1", "--blend", env=env)
+    assert done.returncode == 0, done.stderr
+    assert all(r["blend"].startswith("skipped: no Blender") for r in rows_of(tmp_path / "out2").values())

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import os
+import resource
 import socket
 import time
 import traceback
@@ -13,7 +14,7 @@ import numpy as np
 
 # The summary's columns, in order (docs/batch.md says what each holds).
 COLUMNS = ("path", "output", "frames", "markers", "labeled_share", "mean_confidence", "doubtful_stretches",
-           "subject_scale", "seconds", "worker", "status", "error", "blend")
+           "subject_scale", "seconds", "worker", "worker_peak_mib", "status", "error", "blend")
 # Points of the per-take plot (share labeled over time).
 PLOT_POINTS = 200
 
@@ -76,6 +77,7 @@ def label_take(take, options: LabelOptions, blend: bool = False) -> dict:
         row["error"] = message if not isinstance(e, (AssertionError, TypeError, AttributeError)) else \
             f"{message} ({traceback.format_exc(limit=1).strip().splitlines()[-1]})"
     row["seconds"] = round(time.perf_counter() - start, 3)
+    row["worker_peak_mib"] = round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1)  # Linux: KiB
     return row
 
 

@@ -90,8 +90,9 @@ def page(rows: list[dict]) -> str:
         body.append(f"<tr{style}>{''.join(cells)}</tr>")
     return f"""<!DOCTYPE html>
 <html><head><meta charset="utf-8"><title>mocaplabel batch: {len(rows)} takes</title>
-<style>body{{font-family:sans-serif}} table{{border-collapse:collapse}} td,th{{padding:2px 8px;border-bottom:1px solid #ddd}}
-th{{cursor:pointer;background:#eee}} tr.failed td{{background:#fde0e0}}</style></head>
+<style>body{{font-family:sans-serif}} table{{border-collapse:collapse}}
+td,th{{padding:2px 8px;border-bottom:1px solid #ddd}} th{{cursor:pointer;background:#eee}}
+tr.failed td{{background:#fde0e0}}</style></head>
 <body><h1>{len(rows)} takes, {len(rows) - failed} labeled, {failed} failed</h1>
 <p>Click a heading to sort. The plot is the share of the markers labeled in each frame.</p>
 <table><thead><tr>{head}<th>labeled over time</th></tr></thead><tbody>
