@@ -63,7 +63,7 @@ def test_label_poll_needs_a_source_and_a_template(empty_scene):
     assert bpy.ops.mocaplabel.label.poll()
     settings.template_kind = "FILE"
     assert not bpy.ops.mocaplabel.label.poll()
-    settings.markerset_path = "//set.json"
+    settings.markerset_path = "set.json"
     assert bpy.ops.mocaplabel.label.poll()
 
 
