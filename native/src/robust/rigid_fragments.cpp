@@ -84,6 +84,9 @@ class RigidFragments {
     for (const auto& at : samples_) sampled += at.size();
     free_at_.assign(sampled, 2);  // neither free nor labeled: every fragment differs at first
     free_of_.resize(samples_.size());
+    frame_fragments_.resize(frames_.size());
+    for (size_t i = 0; i < samples_.size(); ++i)
+      for (const Sample& x : samples_[i]) frame_fragments_[static_cast<size_t>(x.k)].push_back(i);
     changed_fragments([](size_t) {});
     dependents_.resize(static_cast<size_t>(body.marker_count()));
     for (int m = 0; m < body.marker_count(); ++m) {
@@ -133,9 +136,10 @@ class RigidFragments {
       const int mate = exchange_mate(pick, best->free);
       if (mate >= 0) exchange_through(pick, mate, ids_[best->fragment]);
       else take_fragment(pick, ids_[best->fragment]);
+      const std::vector<size_t> seen = seen_with(best->fragment);
       for (auto& cache : caches) {
-        cache.relabeled(pick);
-        if (mate >= 0) cache.relabeled(mate);
+        cache.relabeled(pick, seen);
+        if (mate >= 0) cache.relabeled(mate, seen);
       }
       changed_fragments([&](size_t i) {
         for (auto& cache : caches) cache.changed(i);
@@ -342,13 +346,16 @@ class RigidFragments {
     best = Choice{i, std::move(*j), free};
   }
 
-  // Each marker's best_fragment, kept between adoptions. A marker's choice
-  // depends only on its own labels, its neighbours' and the free samples of
-  // each fragment: an adoption recomputes the markers whose neighbourhood it
-  // relabeled, and for the others looks again only at the fragments whose
-  // free samples it changed. Without this, a poor template (many free
-  // fragments, every adoption a scan of all of them for every marker) made
-  // the stage take seconds.
+  // Each marker's best_fragment, kept between adoptions. How a fragment fits
+  // a marker depends only on the fragment's free samples and, in the frames
+  // of those samples, on the marker's own labels and its neighbours': an
+  // adoption relabels one or two markers in the frames of the fragment it
+  // hands over, so each marker looks again only at the fragments whose free
+  // samples changed and, where its neighbourhood was relabeled, at the
+  // fragments seen in those frames (all of them when its cached choice is
+  // among these). Without this, a poor template (many free fragments, every
+  // adoption a scan of all of them for every marker) made the stage take
+  // seconds.
   class ChoiceCache {
    public:
     ChoiceCache(RigidFragments& rf, bool off_template)
@@ -362,23 +369,27 @@ class RigidFragments {
       if (!valid_[mi]) {
         choice_[mi] = rf_.best_fragment(m, off_);
         valid_[mi] = 1, seen_[mi] = changed_.size();
+        pending_[mi].clear();
         return choice_[mi];
       }
       auto& c = choice_[mi];
-      const auto from = changed_.begin() + static_cast<long>(seen_[mi]);
+      std::vector<size_t>& look = pending_[mi];
+      look.insert(look.end(), changed_.begin() + static_cast<long>(seen_[mi]), changed_.end());
       seen_[mi] = changed_.size();
-      if (c && std::find(from, changed_.end(), c->fragment) != changed_.end()) {
-        c = rf_.best_fragment(m, off_);
-        return c;
-      }
-      std::vector<size_t> look(from, changed_.end());
       std::sort(look.begin(), look.end());
       look.erase(std::unique(look.begin(), look.end()), look.end());
-      for (size_t i : look) rf_.prefer(c, m, i, off_);
+      if (c && std::binary_search(look.begin(), look.end(), c->fragment)) c = rf_.best_fragment(m, off_);
+      else
+        for (size_t i : look) rf_.prefer(c, m, i, off_);
+      look.clear();
       return c;
     }
-    void relabeled(int m) {
-      for (int d : rf_.dependents_[static_cast<size_t>(m)]) valid_[static_cast<size_t>(d)] = 0;
+    // Marker m was relabeled in the frames where the fragments `seen` have samples.
+    void relabeled(int m, const std::vector<size_t>& seen) {
+      for (int d : rf_.dependents_[static_cast<size_t>(m)]) {
+        auto& look = pending_[static_cast<size_t>(d)];
+        look.insert(look.end(), seen.begin(), seen.end());
+      }
     }
     void changed(size_t fragment) { changed_.push_back(fragment); }
     void reset() { std::fill(valid_.begin(), valid_.end(), 0); }
@@ -390,7 +401,20 @@ class RigidFragments {
     std::vector<char> valid_;
     std::vector<size_t> seen_ = std::vector<size_t>(choice_.size(), 0);  // changed_ entries already looked at
     std::vector<size_t> changed_;  // fragments whose free samples changed, in order
+    std::vector<std::vector<size_t>> pending_ = std::vector<std::vector<size_t>>(choice_.size());  // per marker
   };
+
+  // The fragments with a sample in a sampled frame where fragment i has one.
+  std::vector<size_t> seen_with(size_t i) const {
+    std::vector<size_t> out;
+    for (const Sample& x : samples_[i]) {
+      const auto& here = frame_fragments_[static_cast<size_t>(x.k)];
+      out.insert(out.end(), here.begin(), here.end());
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
 
   // The fragments whose free samples differ from `free_at_` (per fragment and
   // sample: free or not), which then records them as they are, and their
@@ -522,6 +546,7 @@ class RigidFragments {
   std::vector<std::vector<int>> dependents_;
   std::vector<char> free_at_;  // per fragment and sampled point: free when last looked at (changed_fragments)
   std::vector<std::vector<Sample>> free_of_;  // per fragment: its sampled points no marker holds
+  std::vector<std::vector<size_t>> frame_fragments_;  // per sampled frame: the fragments with a sample there
   std::vector<Sample> now_;  // scratch of prefer()
 };
 
