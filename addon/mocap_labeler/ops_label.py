@@ -221,6 +221,10 @@ class MOCAPLABEL_OT_label(bpy.types.Operator):
             status_text(context, f"Labeling markers: {worker.fraction * 100:.0f} % (Esc to cancel)")
             return {"RUNNING_MODAL"}
         self._stop(context)
+        # Esc after the native labeling ended (while the run was summed up) still cancels.
+        if worker.cancel and (worker.error is None or isinstance(worker.error, Cancelled)):
+            self.report({"WARNING"}, "Labeling cancelled; the scene is unchanged")
+            return {"CANCELLED"}
         if worker.error is not None:
             if isinstance(worker.error, Cancelled):
                 self.report({"WARNING"}, "Labeling cancelled; the scene is unchanged")

@@ -101,3 +101,18 @@ def test_deleted_rig_during_a_run_is_reported():
     kind, message = op.reports[-1]
     assert kind == {"ERROR"} and "deleted while labeling" in message
     assert object_names() == before
+
+
+def test_esc_after_the_native_labeling_ended_still_cancels():
+    """Esc while the run is summed up (the labels are done, the result not yet written) leaves the
+    scene as it was."""
+    scene = open_fixture("04_rig_with_markers")
+    set_up_label(scene)
+    before = object_names()
+    op = HandDriven(bpy.context)
+    op._worker.thread.start()
+    op._worker.thread.join(timeout=60)
+    assert op._worker.error is None  # the run itself finished
+    assert op.modal(bpy.context, ESC) == {"RUNNING_MODAL"}
+    assert op.modal(bpy.context, TIMER) == {"CANCELLED"}
+    assert object_names() == before and scene.mocaplabel.result_collection is None
