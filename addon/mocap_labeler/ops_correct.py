@@ -83,10 +83,15 @@ class PointFinder:
         settings.corrections_index = len(settings.corrections) - 1
 
 
+# Blender keeps only pointers to the strings a dynamic enum's callback returns: they must outlive it.
+_MARKER_ITEMS: list = []
+
+
 def _marker_items(_self, context):
     settings = getattr(context.scene, "mocaplabel", None) if context else None
     names = [item.name for item in settings.results] if settings is not None else []
-    return [(name, name, f"Label the point {name}") for name in names] or [("", "(no result)", "")]
+    _MARKER_ITEMS[:] = [(name, name, f"Label the point {name}") for name in names] or [("", "(no result)", "")]
+    return _MARKER_ITEMS
 
 
 class _Correction:
@@ -200,7 +205,7 @@ class MOCAPLABEL_OT_jump_to_stretch(bpy.types.Operator):
         stretch = settings.stretches[self.index]
         context.scene.frame_set(stretch.frame_start)
         wanted = {name.strip() for name in stretch.markers.split(",")}
-        if context.mode != "OBJECT":
+        if context.mode != "OBJECT" and context.active_object is not None:
             bpy.ops.object.mode_set(mode="OBJECT")
         for ob in context.view_layer.objects:
             ob.select_set(False)
