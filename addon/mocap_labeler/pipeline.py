@@ -24,6 +24,7 @@ import numpy as np
 from . import axes
 from .mocaplabel import Capture, load_markerset, model_from_capture, model_from_markerset_file
 from .mocaplabel.labeling import label_points
+from .mocaplabel.review import marker_seen
 
 # Custom properties on the labeled collection: what Export needs to write the
 # markers back at the capture's own rate, frame numbers and sample count.
@@ -156,11 +157,8 @@ def marker_summary(labels: np.ndarray, confidence: np.ndarray, marker_count: int
     valid = (labels >= 0) & (labels < marker_count)
     if frames == 0 or not valid.any():
         return share, mean_conf
-    frame_idx = np.nonzero(valid)[0]
     marker_idx = labels[valid]
-    seen = np.zeros((frames, marker_count), dtype=bool)
-    seen[frame_idx, marker_idx] = True
-    share = seen.mean(axis=0)
+    share = marker_seen(labels, None, marker_count).mean(axis=0)
     counts = np.bincount(marker_idx, minlength=marker_count)
     sums = np.bincount(marker_idx, weights=confidence[valid].astype(np.float64), minlength=marker_count)
     mean_conf = np.divide(sums, counts, out=np.zeros(marker_count), where=counts > 0)
@@ -250,9 +248,7 @@ class LabelJob:
         markers = list(self.model.marker_set.marker_names)
         share, conf = marker_summary(labels, confidence, len(markers))
         measure = subject.measure_subject(self.model, capture.points, labels)
-        # The labeled markers' residuals are their fit errors (assemble): NaN where not labeled.
-        residuals = labeled.residuals[:, :len(markers)].astype(np.float64)
-        fit = np.where(residuals > 0, residuals, np.nan)
+        fit = review.fit_errors(labeled, len(markers))
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)  # a marker never labeled: NaN
             fit_error = np.nanmedian(fit, axis=0) if len(fit) else np.full(len(markers), np.nan)

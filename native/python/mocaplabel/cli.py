@@ -231,8 +231,7 @@ def run_label(args) -> int:
           f"{points} points labeled in {seconds:.1f} s -> {args.output}")
     subject = measure_subject(model, capture.points, labeling.labels)
     print(subject.summary())
-    markers = model.marker_set.marker_count
-    fit = np.where(out.residuals[:, :markers] > 0, out.residuals[:, :markers], np.nan)
+    fit = review.fit_errors(out, model.marker_set.marker_count)
     for message in review.assess(labeling.labels, labeling.confidence, present, fit):
         print(f"mocaplabel: warning: {message}", file=sys.stderr)
     if args.subject:

@@ -55,16 +55,32 @@ def run_warnings(labeled_share: float, mean_confidence: float, poor_fit_share: f
     return out
 
 
+def fit_errors(labeled, markers: int) -> np.ndarray:
+    """(frames, markers) metres: each labeled sample's fit error, NaN where the marker is not labeled
+    or was filled. `labeled` is a labeled capture (mocaplabel.assemble: its first `markers` columns'
+    residuals are the fit errors, 0 filled, negative missing)."""
+    residuals = np.asarray(labeled.residuals[:, :markers], dtype=np.float64)
+    return np.where(residuals > 0, residuals, np.nan)
+
+
+def marker_seen(labels, present, markers: int) -> np.ndarray:
+    """(frames, markers) bool: whether some present point of the frame carries the marker's label
+    (present None: every labeled cell, as a labeler's output labels only points)."""
+    labels = np.asarray(labels)
+    labeled = (labels >= 0) & (labels < markers)
+    if present is not None:
+        labeled &= np.asarray(present, dtype=bool)
+    seen = np.zeros((labels.shape[0], markers), dtype=bool)
+    seen[np.nonzero(labeled)[0], labels[labeled]] = True
+    return seen
+
+
 def assess(labels, confidence, present, fit_errors) -> list[str]:
     """run_warnings of a labeling: labels, confidence, present (frames, columns) of the raw take,
     fit_errors (frames, markers) metres, NaN where a marker is not labeled."""
     labels = np.asarray(labels)
-    frames, markers = np.shape(fit_errors)
+    seen = marker_seen(labels, present, np.shape(fit_errors)[1])
     labeled = (labels >= 0) & np.asarray(present, dtype=bool)
-    rows, marks = np.nonzero(labeled)[0], labels[labeled]
-    seen = np.zeros((frames, markers), dtype=bool)
-    keep = marks < markers
-    seen[rows[keep], marks[keep]] = True
     mean_confidence = float(np.asarray(confidence)[labeled].mean()) if labeled.any() else 0.0
     share = float(seen.mean()) if seen.size else 0.0
     return run_warnings(share, mean_confidence, poor_fit_share(fit_errors))

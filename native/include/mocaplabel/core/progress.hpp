@@ -38,8 +38,6 @@ class ProgressReporter {
   // Work goes on without a new count: asks the callback again when
   // kPollInterval has passed since it was last asked.
   void poll() { update(done_); }
-  std::int64_t done() const { return done_; }
-  std::int64_t total() const { return total_; }
 
  private:
   const ProgressFn& fn_;

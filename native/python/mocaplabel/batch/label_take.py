@@ -86,7 +86,7 @@ def _label(take, options: LabelOptions) -> dict:
     from ..corrections import load as load_corrections
     from ..io import read_capture, write_capture
     from ..labeling import label_points
-    from ..review import doubtful_stretches
+    from ..review import doubtful_stretches, fit_errors, marker_seen
     from ..subject import measure_subject
 
     capture = read_capture(take.path, z_up=options.z_up, rate=options.rate)
@@ -103,11 +103,9 @@ def _label(take, options: LabelOptions) -> dict:
     markers = len(names)
     labels, confidence = np.asarray(labeling.labels), np.asarray(labeling.confidence)
     labeled = (labels >= 0) & present
-    seen = np.zeros((capture.frames, markers), dtype=bool)
-    rows, marks = np.nonzero(labeled)[0], labels[labeled]
-    seen[rows, marks] = True
+    seen = marker_seen(labels, present, markers)
     per_frame = seen.mean(axis=1) if markers else np.zeros(capture.frames)
-    fit = np.where(out.residuals[:, :markers] > 0, out.residuals[:, :markers], np.nan)
+    fit = fit_errors(out, markers)
     stretches = doubtful_stretches(names, labels, confidence, present, fit)
     subject = measure_subject(model, capture.points, labels)
     return {"frames": capture.frames, "markers": markers, "labeled_share": round(float(seen.mean()), 5),
