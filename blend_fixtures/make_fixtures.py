@@ -12,8 +12,8 @@ what this script builds. Never edit the .blend files by hand.
 01_empties          collection "Unlabeled" of keyed empties with gaps, 100 Hz on 100 fps
 02_c3d_armature     io_anim_c3d-style armature "C3D_Points", 100 Hz on 24 fps (fractional keys)
 03_pc2_mesh_cache   mesh "PointCache" + Mesh Cache modifier -> //03_pc2_mesh_cache.pc2, 100 Hz on 25 fps
-04_rig_with_markers armature "Rig" (one bone per segment, joints between the marker clusters as
-                    rig_template.joint_layout places them), marker empties parented to its bones
+04_rig_with_markers armature "Rig" (one bone per segment, laid out from the marker clusters
+                    by mocaplabel.bone_layout), marker empties parented to its bones
                     (collection "Rig Markers"), and an unlabeled take "Unlabeled"
 05_rigless          labeled static take "Static" + unlabeled take "Unlabeled", no rig
 """
@@ -32,7 +32,7 @@ from mocap_labeler import compat
 from mocap_labeler.fcurve_keys import write_keys
 from mocap_labeler.mocaplabel import markerset_from_dict, scenarios, synthetic
 from mocap_labeler.point_cache import write_pc2
-from mocap_labeler.rig_template import joint_layout
+from mocap_labeler.mocaplabel.bone_layout import bone_layout
 
 HERE = pathlib.Path(__file__).resolve().parent
 FRAMES = 160
@@ -237,7 +237,7 @@ def build_pc2_mesh_cache(scene, folder):
 def rig_bones() -> list[tuple]:
     """(name, head, tail, parent) per segment, joints placed from the T-pose markers."""
     markerset = markerset_from_dict(markerset_dict())
-    layout = joint_layout(markerset, rest())
+    layout = bone_layout(markerset, rest())
     return [(seg, tuple(head), tuple(tail), segment_parent(seg))
             for seg, (head, tail) in zip(markerset.segment_names, layout)]
 

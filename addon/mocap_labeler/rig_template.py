@@ -6,8 +6,8 @@
   markers' rest positions (world metres).
 - create_marker_template: parents each labeled marker to the nearest bone of
   a rig posed to match them, so the rig becomes such a template.
-- create_rig_from_markers: one bone per segment of a marker set, joints
-  placed between the marker clusters, for users without a rig.
+- create_rig_from_markers: one bone per segment of a marker set, laid out
+  from the marker clusters (mocaplabel.bone_layout), for users without a rig.
 """
 
 from __future__ import annotations
@@ -18,9 +18,9 @@ from mathutils import Matrix
 
 from . import compat
 from .mocaplabel import Capture, MarkerSet, SkeletonModel
+from .mocaplabel.bone_layout import bone_layout
 from .scene_sources import PROP_LABEL, capture_from_source, marker_label
 
-MIN_BONE_LENGTH = 0.02  # metres; shorter bones are lengthened so they can be seen and picked
 
 
 def _bone_tail_frame(rig, bone, pose: bool) -> Matrix:
@@ -172,70 +172,11 @@ def create_rig_from_markers(scene, source, markerset: MarkerSet, frame, name: st
     return rig_from_rest(scene, markerset, rest, name or f"{markerset.name} rig")
 
 
-def joint_layout(markerset: MarkerSet, rest: np.ndarray) -> list[tuple]:
-    """(head, tail) per segment, world metres, from marker rest positions.
-
-    A joint sits halfway between the parent's marker nearest the child's
-    cluster and the child's marker nearest the parent's cluster; the root's
-    head is its cluster's centre. A tail is the mean of the children's heads,
-    or for a leaf the head mirrored through its cluster's centre.
-    """
-    segs = markerset.segment_names
-    parents = markerset.segment_parents
-    by_seg: list[list[int]] = [[] for _ in segs]
-    for m, s in enumerate(markerset.marker_segments):
-        by_seg[s].append(m)
-    clusters = [rest[idx] if idx else None for idx in by_seg]
-    centres = [c.mean(axis=0) if c is not None else None for c in clusters]
-    order = _topological(parents)
-    heads: list = [None] * len(segs)
-    for s in order:
-        p = parents[s]
-        while p >= 0 and clusters[p] is None:
-            p = parents[p]
-        if clusters[s] is None:
-            heads[s] = None  # placed from its parent's tail below
-        elif p < 0:
-            heads[s] = centres[s]
-        else:
-            a = clusters[p][np.argmin(np.linalg.norm(clusters[p] - centres[s], axis=1))]
-            b = clusters[s][np.argmin(np.linalg.norm(clusters[s] - centres[p], axis=1))]
-            heads[s] = (a + b) / 2
-    children = [[c for c in range(len(segs)) if parents[c] == s] for s in range(len(segs))]
-    layout: list = [None] * len(segs)
-    for s in order:
-        head = heads[s]
-        if head is None:
-            p = parents[s]
-            head = layout[p][1] if p >= 0 else np.zeros(3)
-        child_heads = [heads[c] for c in children[s] if heads[c] is not None]
-        if child_heads:
-            tail = np.mean(child_heads, axis=0)
-        elif centres[s] is not None:
-            tail = 2 * centres[s] - head
-        else:
-            tail = head + np.array([0.0, 0.0, 0.05])
-        if np.linalg.norm(tail - head) < MIN_BONE_LENGTH:
-            tail = head + np.array([0.0, 0.0, 0.1])
-        layout[s] = (np.asarray(head, dtype=np.float64), np.asarray(tail, dtype=np.float64))
-    return layout
-
-
-def _topological(parents: list[int]) -> list[int]:
-    order, placed = [], set()
-    while len(order) < len(parents):
-        for s, p in enumerate(parents):
-            if s not in placed and (p < 0 or p in placed):
-                order.append(s)
-                placed.add(s)
-    return order
-
-
 def rig_from_rest(scene, markerset: MarkerSet, rest: np.ndarray, name: str):
-    """A new armature object (identity transform) laid out by joint_layout,
+    """A new armature object (identity transform) laid out by bone_layout,
     bones named by segment, parented as the segments, not connected (so a
     fitted pose may move each joint)."""
-    layout = joint_layout(markerset, np.asarray(rest, dtype=np.float64))
+    layout = bone_layout(markerset, np.asarray(rest, dtype=np.float64))
     arm = bpy.data.armatures.new(name)
     ob = bpy.data.objects.new(name, arm)
     # Bones need edit mode, and every operator call re-evaluates the context's

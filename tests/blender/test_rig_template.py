@@ -8,7 +8,7 @@ import pytest
 
 from fixture_scenes import animation_snapshot, make_fixtures, open_fixture
 from mocap_labeler import rig_template
-from mocap_labeler.mocaplabel import markerset_from_dict
+from mocap_labeler.mocaplabel import bone_layout, markerset_from_dict
 from mocap_labeler.scene_sources import capture_from_source, find_source
 
 
@@ -79,7 +79,14 @@ def test_rig_from_markers_has_one_bone_per_segment_with_joints_between_clusters(
         gap = np.linalg.norm(centre[seg] - centre[segs[parent]])
         # between the clusters: nearer to each centre than the centres are to each other
         assert np.linalg.norm(head - centre[seg]) < gap and np.linalg.norm(head - centre[segs[parent]]) < gap, seg
-        assert bone.length >= rig_template.MIN_BONE_LENGTH
+        assert bone.length >= bone_layout.MIN_BONE_LENGTH
+    # laid out as mocaplabel.bone_layout says (its rules are tested in tests/python)
+    static, info = capture_from_source(find_source(scene, "Static"), scene)
+    row = int(np.argmin(np.abs(info.times - 1)))
+    sampled = np.array([static.points[row, static.column(m)] for m in markerset.marker_names])
+    for seg, (head, tail) in zip(segs, bone_layout.bone_layout(markerset, sampled)):
+        np.testing.assert_allclose(bones[seg].head_local, head, atol=1e-5)
+        np.testing.assert_allclose(bones[seg].tail_local, tail, atol=1e-5)
 
 
 def test_marker_template_round_trips_through_model_from_rig():
