@@ -37,8 +37,6 @@ struct Judgement {
   int own_keeps = 0;  // of the keeps: mates on the marker's own segment
   int own_breaks = 0;  // of the breaks: mates on the marker's own segment
   bool own_within = true;  // every judged own-segment distance within the segment's plausible size
-  Index frames = 0;  // samples shared with judged mates, summed
-  double worst = 0.0;  // largest 90th-percentile deviation among the judged mates
   double misfit = 0.0;  // mean |log(median / template length)| over the judged mates
 };
 
@@ -74,6 +72,15 @@ class RigidFragments {
     }
     std::sort(ids_.begin(), ids_.end());
     ids_.erase(std::unique(ids_.begin(), ids_.end()), ids_.end());
+    span_.assign(ids_.size(), {take.frames, -1});
+    for (Index f = 0; f < take.frames; ++f)
+      for (Index s = 0; s < take.points; ++s) {
+        const std::int32_t id = fragments[take.cell(f, s)];
+        const size_t i = id >= 0 ? index_of(id) : ids_.size();
+        if (i == ids_.size() || ids_[i] != id) continue;
+        span_[i].first = std::min(span_[i].first, f);
+        span_[i].second = f;
+      }
     samples_.assign(ids_.size(), {});
     for (size_t k = 0; k < frames_.size(); ++k)
       for (Index s = 0; s < take.points; ++s) {
@@ -160,37 +167,39 @@ class RigidFragments {
     return labels_[frames_[static_cast<size_t>(x.k)] * take_.points + x.slot];
   }
 
-  // 90th percentile of the distances' deviation from their median, and the median.
-  static std::pair<double, double> spread(std::vector<double>& d) {
+  // The distances' median, and whether their 90th percentile deviation from
+  // it is within `tolerance` (counted, not sorted: only the answer is needed).
+  static std::pair<double, bool> median_and_keeps(std::vector<double>& d, double tolerance) {
     auto mid = d.begin() + static_cast<long>(d.size() / 2);
     std::nth_element(d.begin(), mid, d.end());
     const double median = *mid;
-    for (double& x : d) x = std::abs(x - median);
-    auto p90 = d.begin() + static_cast<long>(d.size() * 9 / 10);
-    std::nth_element(d.begin(), p90, d.end());
-    return {median, *p90};
+    // The deviation at rank 9n/10 (0-based) is within the tolerance when no
+    // more than n - 1 - 9n/10 deviations exceed it.
+    const size_t may_exceed = d.size() - 1 - d.size() * 9 / 10;
+    size_t exceed = 0;
+    for (double x : d)
+      if (std::abs(x - median) > tolerance && ++exceed > may_exceed) return {median, false};
+    return {median, true};
   }
 
-  Judgement judge(int m, const std::vector<Sample>& at) {
+  // How marker m on these samples keeps its distances to its mates. With
+  // `hopeless` given, the judgement stops (incomplete) as soon as it says so.
+  template <class Hopeless>
+  Judgement judge(int m, const std::vector<Sample>& at, Hopeless&& hopeless) {
     Judgement j;
     const auto& mates = body_.neighbours()[static_cast<size_t>(m)];
     j.mate.assign(mates.size(), Keeps::unjudged);
-    std::vector<double> d;
     for (size_t i = 0; i < mates.size(); ++i) {
       const Neighbour& n = mates[i];
-      d.clear();
+      distances_.clear();
       for (const Sample& x : at) {
         const Index s = slot(x.k, n.marker);
         if (s < 0 || s == x.slot) continue;
         const Index f = frames_[static_cast<size_t>(x.k)];
-        d.push_back((take_.at(f, x.slot) - take_.at(f, s)).norm());
+        distances_.push_back((take_.at(f, x.slot) - take_.at(f, s)).norm());
       }
-      if (static_cast<Index>(d.size()) < opt_.min_frames) continue;
-      const Index shared = static_cast<Index>(d.size());
-      const auto [median, p90] = spread(d);
-      j.frames += shared;
-      j.worst = std::max(j.worst, p90);
-      const bool keeps = p90 <= opt_.tolerance;
+      if (static_cast<Index>(distances_.size()) < opt_.min_frames) continue;
+      const auto [median, keeps] = median_and_keeps(distances_, opt_.tolerance);
       j.mate[i] = keeps ? Keeps::yes : Keeps::no;
       ++(keeps ? j.keeps : j.breaks);
       if (median < kMinRatio * n.length || median > kMaxRatio * n.length) j.in_range = false;
@@ -199,9 +208,13 @@ class RigidFragments {
         if (median > kMaxRatio * extent_[static_cast<size_t>(m)]) j.own_within = false;
       }
       j.misfit += std::abs(std::log(std::max(median, 1e-9) / std::max(n.length, 1e-9)));
+      if (hopeless(j)) return j;
     }
     if (j.keeps + j.breaks > 0) j.misfit /= j.keeps + j.breaks;
     return j;
+  }
+  Judgement judge(int m, const std::vector<Sample>& at) {
+    return judge(m, at, [](const Judgement&) { return false; });
   }
 
   // Whether the candidate's samples (free points of one fragment) are a
@@ -230,7 +243,14 @@ class RigidFragments {
   // The judgement of marker m on these samples if it keeps every distance it
   // is judged on, within the template's range.
   std::optional<Judgement> fits(int m, const std::vector<Sample>& at, bool off_template) {
-    Judgement j = judge(m, at);
+    // Most candidates break a distance early: stop judging them once neither
+    // way below can take them (most of this stage's time on a poor fit).
+    const auto hopeless = [off_template](const Judgement& j) {
+      const bool all_lost = j.breaks > 0 || !j.in_range;
+      const bool segment_lost = !off_template || j.own_breaks > 0 || !j.own_within;
+      return all_lost && segment_lost;
+    };
+    Judgement j = judge(m, at, hopeless);
     const bool keeps_all = j.keeps > 0 && j.breaks == 0 && j.in_range;
     // A marker the subject wears elsewhere on the segment than the
     // template's (an offset marker on the back) fits none of the template's
@@ -283,7 +303,8 @@ class RigidFragments {
     }
     if (!best) return false;
     const std::int32_t held_id = ids_[best->held];
-    for (Index c = 0; c < take_.frames * take_.points; ++c)
+    const auto [from, to] = span_[best->held];
+    for (Index c = from * take_.points; c < (to + 1) * take_.points; ++c)
       if (fragments_[c] == held_id && labels_[c] == best->n) labels_[c] = -1, conf_[c] = 0.0f;
     take_fragment(best->n, ids_[best->free]);
     take_fragment(best->m, held_id);
@@ -485,7 +506,8 @@ class RigidFragments {
   // The exchange exchange_mate found: in every frame of fragment `id`, mate
   // n takes its free point and m takes the point n had.
   void exchange_through(int m, int n, std::int32_t id) {
-    for (Index f = 0; f < take_.frames; ++f) {
+    const auto [from, to] = span_[index_of(id)];
+    for (Index f = from; f <= to; ++f) {
       Index mine = -1, theirs = -1;
       const Index row = f * take_.points;
       for (Index s = 0; s < take_.points; ++s) {
@@ -515,7 +537,8 @@ class RigidFragments {
   // Marker m on every free point of fragment `id`, and off any other point
   // in those frames.
   void take_fragment(int m, std::int32_t id) {
-    for (Index f = 0; f < take_.frames; ++f) {
+    const auto [from, to] = span_[index_of(id)];
+    for (Index f = from; f <= to; ++f) {
       Index mine = -1;
       const Index row = f * take_.points;
       for (Index s = 0; s < take_.points; ++s)
@@ -540,6 +563,7 @@ class RigidFragments {
   std::vector<double> extent_;  // per marker: largest distance between its segment's markers
   std::vector<Index> slot_of_;  // (sampled frame, marker) -> slot or -1
   std::vector<std::int32_t> ids_;  // fragment ids seen in the sampled frames, sorted
+  std::vector<std::pair<Index, Index>> span_;  // per fragment: its first and last frame in the take
   std::vector<std::vector<Sample>> samples_;  // per fragment: its sampled points
   // Per marker: itself and the markers that judge it as a neighbour (whose
   // choice changes when its labels do).
@@ -548,6 +572,7 @@ class RigidFragments {
   std::vector<std::vector<Sample>> free_of_;  // per fragment: its sampled points no marker holds
   std::vector<std::vector<size_t>> frame_fragments_;  // per sampled frame: the fragments with a sample there
   std::vector<Sample> now_;  // scratch of prefer()
+  std::vector<double> distances_;  // scratch of judge()
 };
 
 }  // namespace
