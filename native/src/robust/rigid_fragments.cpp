@@ -91,6 +91,7 @@ class RigidFragments {
     for (const auto& at : samples_) sampled += at.size();
     free_at_.assign(sampled, 2);  // neither free nor labeled: every fragment differs at first
     free_of_.resize(samples_.size());
+    free_enough_.assign(samples_.size(), 0);
     frame_fragments_.resize(frames_.size());
     for (size_t i = 0; i < samples_.size(); ++i)
       for (const Sample& x : samples_[i]) frame_fragments_[static_cast<size_t>(x.k)].push_back(i);
@@ -347,17 +348,16 @@ class RigidFragments {
   // Of all free fragments, ties to the first one.
   std::optional<Choice> best_fragment(int m, bool off_template) {
     std::optional<Choice> best;
-    for (size_t i = 0; i < ids_.size(); ++i) prefer(best, m, i, off_template);
+    for (size_t i = 0; i < ids_.size(); ++i)
+      if (free_enough_[i]) prefer(best, m, i, off_template);
     return best;
   }
 
   // `best` becomes fragment i where i is free and a better marker m than it
   // (a lower misfit, or as low and an earlier fragment).
   void prefer(std::optional<Choice>& best, int m, size_t i, bool off_template) {
-    const auto& all = samples_[i];
+    if (!free_enough_[i]) return;
     const auto& free = free_of_[i];
-    if (static_cast<Index>(all.size()) < opt_.min_frames) return;
-    if (static_cast<double>(free.size()) < kFreeShare * static_cast<double>(all.size())) return;
     if (opt_.poll) opt_.poll();
     auto j = fits(m, free, off_template);
     if (!j) return;
@@ -454,6 +454,9 @@ class RigidFragments {
       free_of_[i].clear();
       for (const Sample& x : samples_[i])
         if (label_at(x) < 0) free_of_[i].push_back(x);
+      const double all = static_cast<double>(samples_[i].size());
+      free_enough_[i] = static_cast<Index>(samples_[i].size()) >= opt_.min_frames &&
+                        static_cast<double>(free_of_[i].size()) >= kFreeShare * all;
       each(i);
     }
   }
@@ -570,6 +573,8 @@ class RigidFragments {
   std::vector<std::vector<int>> dependents_;
   std::vector<char> free_at_;  // per fragment and sampled point: free when last looked at (changed_fragments)
   std::vector<std::vector<Sample>> free_of_;  // per fragment: its sampled points no marker holds
+  // Per fragment: long enough and free enough to be adopted (most are not: short, or labeled).
+  std::vector<char> free_enough_;
   std::vector<std::vector<size_t>> frame_fragments_;  // per sampled frame: the fragments with a sample there
   std::vector<Sample> now_;  // scratch of prefer()
   std::vector<double> distances_;  // scratch of judge()
