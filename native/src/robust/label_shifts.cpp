@@ -1,8 +1,9 @@
 #include "robust/label_shifts.hpp"
 
 #include <algorithm>
-#include <map>
+#include <cstdint>
 #include <tuple>
+#include <unordered_map>
 #include <vector>
 
 namespace mocaplabel::robust {
@@ -24,6 +25,20 @@ struct Shift {
   std::int32_t set, q, y1, f1, y2, f2, x;
   bool operator<(const Shift& o) const {
     return std::tie(set, q, y1, f1, y2, f2, x) < std::tie(o.set, o.q, o.y1, o.f1, o.y2, o.f2, o.x);
+  }
+  bool operator==(const Shift& o) const {
+    return std::tie(set, q, y1, f1, y2, f2, x) == std::tie(o.set, o.q, o.y1, o.f1, o.y2, o.f2, o.x);
+  }
+};
+
+struct ShiftHash {
+  size_t operator()(const Shift& s) const {
+    std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the fields
+    for (std::int32_t v : {s.set, s.q, s.y1, s.f1, s.y2, s.f2, s.x}) {
+      h ^= static_cast<std::uint32_t>(v);
+      h *= 1099511628211ull;
+    }
+    return static_cast<size_t>(h);
   }
 };
 
@@ -102,7 +117,8 @@ int one_round(const BodyModel& body, const PointFrames& take, const std::int32_t
               float* confidence, double tolerance, double slack) {
   const auto& sets = body.fit_sets();
   const int n_markers = body.marker_count();
-  std::map<Shift, Evidence> evidence;
+  // Unordered: every judged frame adds to it, and a tree's lookups were much of this stage's time.
+  std::unordered_map<Shift, Evidence, ShiftHash> evidence;
   std::vector<Index> slot_of(static_cast<size_t>(n_markers)), free_slots, place, moved;
   auto frag = [&](Index f, Index s) { return fragments[take.cell(f, s)]; };
   // Squared errors of marker m at slot s to its labeled neighbours across
@@ -212,8 +228,11 @@ int one_round(const BodyModel& body, const PointFrames& take, const std::int32_t
     if (ev.joint_after > std::max(ev.joint_now, kBroken * ev.joints_after)) continue;
     candidates.push_back({shift, &ev, after});
   }
-  // The best fitting first (not the largest gain: where the whole segment
-  // is shifted, a wrong shift can gain as much from labels that fit badly).
+  // In the shifts' order, then the best fitting first (not the largest gain:
+  // where the whole segment is shifted, a wrong shift can gain as much from
+  // labels that fit badly).
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Candidate& a, const Candidate& b) { return a.shift < b.shift; });
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.fit < b.fit; });
   // A fragment is one marker, so an accepted shift relabels its fragments
   // wherever they are (apply_shift), not only in the frames it was judged
