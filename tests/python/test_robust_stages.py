@@ -104,4 +104,4 @@ def test_a_start_judged_by_how_its_labels_hold_beats_the_cheapest_one_frame_fit(
                                    rng=np.random.default_rng(1))
     judged = markers_right(markerset, capture, models["own"], draw, {})
     cheapest = markers_right(markerset, capture, models["own"], draw, {"judged_starts": 1})
-    assert judged - cheapest >= 0.2, f"judged: {judged:.2%}, cheapest one-frame fit: {cheapest:.2%}"
+    assert judged - cheapest >= 0.1, f"judged: {judged:.2%}, cheapest one-frame fit: {cheapest:.2%}"

@@ -14,6 +14,7 @@
 
 namespace mocaplabel::robust {
 
+using tracker_detail::kLongestReinitWait;
 using tracker_detail::match_confidence;
 
 namespace {
@@ -288,9 +289,20 @@ void Tracker::maybe_reinitialise() {
   int labeled = 0;
   for (int m = 0; m < n_markers; ++m) labeled += (point_of_marker_[m] >= 0 && !by_structure_[m]) ? 1 : 0;
   const double want = params_.reinit_share * n_markers;
+  if (labeled >= want) reinit_wait_ = 0, reinit_backoff_ = 1;
   if (labeled >= want || static_cast<double>(frame_.size()) < want) return;
+  if (reinit_wait_ > 0) {
+    --reinit_wait_;
+    return;
+  }
+  ++reinit_tries_;
   const InitResult init = initialise_frame(templ_, frame_.xyz, up_, params_.fill_gate * templ_.height());
-  if (init.assigned <= labeled || init.cost > 0.5) return;
+  if (init.assigned <= labeled || init.cost > 0.5) {
+    reinit_wait_ = reinit_backoff_;
+    reinit_backoff_ = std::min(2 * reinit_backoff_, kLongestReinitWait);
+    return;
+  }
+  reinit_backoff_ = 1;
   ++reinits_;
   std::fill(marker_of_point_.begin(), marker_of_point_.end(), -1);
   for (int m = 0; m < n_markers; ++m) {

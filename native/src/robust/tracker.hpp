@@ -61,8 +61,9 @@ class Tracker {
   // state, so the tracks follow a corrected marker on.
   void set_forced(const std::int32_t* forced) { forced_ = forced; }
 
-  // Re-initialisations done so far.
+  // Re-initialisations done so far, and tried (each try a whole-body search).
   int reinitialisations() const { return reinits_; }
+  int reinitialisations_tried() const { return reinit_tries_; }
 
  private:
   struct MarkerState {
@@ -145,7 +146,12 @@ class Tracker {
   std::vector<int> comp_of_root_;
   std::vector<std::vector<int>> comp_edges_;
   std::vector<std::int32_t> here_;  // fragments present this frame, sorted
-  int reinits_ = 0;
+  int reinits_ = 0, reinit_tries_ = 0;
+  // A re-initialisation that found no better labels waits before the next
+  // (reinit_wait_ frames left, doubling after each that fails): a body the
+  // template cannot find in one frame is seldom found in the next, and each
+  // try is a whole-body search.
+  Index reinit_wait_ = 0, reinit_backoff_ = 1;
   Index t_ = 0;  // frame being labeled
   bool check_exchanges_ = false;
   const std::int32_t* forced_ = nullptr;

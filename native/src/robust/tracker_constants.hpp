@@ -21,6 +21,12 @@ constexpr double kSteadyJointSpread = 0.5;
 // How long a hidden marker's own track still says where it will reappear.
 constexpr Index kRecentFrames = 10;
 
+// The longest wait between two re-initialisations that find nothing better
+// (Tracker::maybe_reinitialise): a lost body is looked for again at least
+// this often, so a take where the template never fits costs a whole-body
+// search every this many frames, not every frame.
+constexpr Index kLongestReinitWait = 16;
+
 // Confidence of a match at normalised cost d^2 / gate^2: a Gaussian whose
 // sigma is a third of the gate.
 inline float match_confidence(double cost) { return static_cast<float>(std::exp(-4.5 * cost)); }
