@@ -183,10 +183,18 @@ class RigidFragments {
     return {median, true};
   }
 
+  // Whether the distances' median (the element at n/2 once sorted) lies
+  // below or above the template's plausible range for `length`.
+  static bool median_out_of_range(const std::vector<double>& d, double length) {
+    size_t below = 0, above = 0;
+    for (double x : d) below += x < kMinRatio * length ? 1 : 0, above += x > kMaxRatio * length ? 1 : 0;
+    return below >= d.size() / 2 + 1 || above >= d.size() - d.size() / 2;
+  }
+
   // How marker m on these samples keeps its distances to its mates. With
   // `hopeless` given, the judgement stops (incomplete) as soon as it says so.
   template <class Hopeless>
-  Judgement judge(int m, const std::vector<Sample>& at, Hopeless&& hopeless) {
+  Judgement judge(int m, const std::vector<Sample>& at, Hopeless&& hopeless, bool stops = true) {
     Judgement j;
     const auto& mates = body_.neighbours()[static_cast<size_t>(m)];
     j.mate.assign(mates.size(), Keeps::unjudged);
@@ -200,6 +208,14 @@ class RigidFragments {
         distances_.push_back((take_.at(f, x.slot) - take_.at(f, s)).norm());
       }
       if (static_cast<Index>(distances_.size()) < opt_.min_frames) continue;
+      // A median out of the template's range, counted before it is selected:
+      // where that alone rules the candidate out (whatever this mate's other
+      // checks say, they can only add to it), the judgement stops here.
+      if (stops && j.in_range && median_out_of_range(distances_, n.length)) {
+        j.in_range = false;
+        if (hopeless(j)) return j;
+        j.in_range = true;
+      }
       const auto [median, keeps] = median_and_keeps(distances_, opt_.tolerance);
       j.mate[i] = keeps ? Keeps::yes : Keeps::no;
       ++(keeps ? j.keeps : j.breaks);
@@ -215,7 +231,7 @@ class RigidFragments {
     return j;
   }
   Judgement judge(int m, const std::vector<Sample>& at) {
-    return judge(m, at, [](const Judgement&) { return false; });
+    return judge(m, at, [](const Judgement&) { return false; }, false);
   }
 
   // Whether the candidate's samples (free points of one fragment) are a
