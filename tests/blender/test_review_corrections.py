@@ -105,8 +105,10 @@ def test_a_poor_run_is_reported_as_a_warning_and_marked():
     op._worker.thread.join(timeout=60)
     assert op.modal(bpy.context, TIMER) == {"FINISHED"}
     kind, message = op.reports[-1]
-    assert kind == {"WARNING"} and "Poor result" in message and "of the marker samples are labeled" in message
-    assert "of the marker samples are labeled" in scene.mocaplabel.result_warnings
+    # Whichever threshold it crosses (labeled share, fit error, confidence), it says so in both.
+    warnings = scene.mocaplabel.result_warnings
+    assert kind == {"WARNING"} and "Poor result" in message
+    assert warnings and all(line in message for line in warnings.splitlines())
 
 
 def test_a_good_run_is_reported_as_info():
