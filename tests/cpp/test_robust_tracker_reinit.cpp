@@ -34,7 +34,7 @@ struct LostThenFound {
     for (Index f = 0; f < kScattered; ++f)
       for (Eigen::Index r = 0; r < n; ++r)
         for (int c = 0; c < 3; ++c) xyz.push_back(static_cast<float>(anywhere(rng) + (c == 2 ? 1.5 : 0.0)));
-    const Eigen::MatrixX3d pose = robust_test::random_rigid_pose(model.rest(), rng, 0.0, 0.5);
+    const Eigen::MatrixX3d pose = robust_test::random_rigid_pose(model.rest(), rng, 0.001, 0.5);
     for (Index f = 0; f < kBack; ++f)
       for (Eigen::Index r = 0; r < n; ++r)
         for (int c = 0; c < 3; ++c) xyz.push_back(static_cast<float>(pose(r, c) + (c == 0 ? 0.002 * f : 0.0)));
