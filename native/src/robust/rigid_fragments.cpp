@@ -364,8 +364,7 @@ class RigidFragments {
   // Of all free fragments, ties to the first one.
   std::optional<Choice> best_fragment(int m, bool off_template) {
     std::optional<Choice> best;
-    for (size_t i = 0; i < ids_.size(); ++i)
-      if (free_enough_[i]) prefer(best, m, i, off_template);
+    for (size_t i = 0; i < ids_.size(); ++i) prefer(best, m, i, off_template);
     return best;
   }
 
