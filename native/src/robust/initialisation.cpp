@@ -58,13 +58,38 @@ Eigen::MatrixXd squared_distances(const Eigen::MatrixX3d& a, const Eigen::Matrix
 }
 
 // Mean truncated squared residual of the optimal assignment, over gate^2.
+// When even each marker's nearest point (a bound the assignment cannot beat:
+// the same terms in the same order, each no larger) costs `beaten` or more,
+// that bound is returned without solving the assignment: a caller keeping
+// the lowest cost below `beaten` would not take it either way.
 double assignment_cost(const Eigen::MatrixX3d& predicted, const Eigen::MatrixX3d& points, double gate,
-                       std::vector<int>* assigned) {
+                       std::vector<int>* assigned, double beaten = std::numeric_limits<double>::infinity()) {
   const double g2 = gate * gate;
+  const double per_marker = static_cast<double>(predicted.rows()) * g2;
+  const Eigen::MatrixXd d = squared_distances(predicted, points);
+  if (!assigned && beaten < std::numeric_limits<double>::infinity()) {
+    double bound = 0.0;
+    for (Eigen::Index r = 0; r < d.rows(); ++r) bound += d.cols() > 0 ? std::min(g2, d.row(r).minCoeff()) : g2;
+    if (bound / per_marker >= beaten) return bound / per_marker;
+  }
   double total = 0.0;
-  auto a = solve_assignment(squared_distances(predicted, points), g2, &total);
-  if (assigned) *assigned = std::move(a);
-  return total / (static_cast<double>(predicted.rows()) * g2);
+  if (assigned) {
+    *assigned = solve_assignment(d, g2, &total);
+    return total / per_marker;
+  }
+  // Only the cost is wanted: a point beyond the gate of every marker is never
+  // taken, and the assignment is solved without it.
+  std::vector<Eigen::Index> reachable;
+  for (Eigen::Index c = 0; c < d.cols(); ++c)
+    if (d.col(c).minCoeff() < g2) reachable.push_back(c);
+  if (static_cast<size_t>(d.cols()) == reachable.size()) {
+    solve_assignment(d, g2, &total);
+  } else {
+    Eigen::MatrixXd near(d.rows(), static_cast<Eigen::Index>(reachable.size()));
+    for (size_t k = 0; k < reachable.size(); ++k) near.col(static_cast<Eigen::Index>(k)) = d.col(reachable[k]);
+    solve_assignment(near, g2, &total);
+  }
+  return total / per_marker;
 }
 
 // A rigid (or similarity) fit that ignores a few outlying correspondences: a
@@ -94,6 +119,9 @@ RigidTransform fit_trimmed(const Eigen::MatrixX3d& src, const Eigen::MatrixX3d& 
   return t;
 }
 
+// A rotation's angle in half-turns (0 to 1).
+double half_turns(const Eigen::Matrix3d& rotation) { return Eigen::AngleAxisd(rotation).angle() / kPi; }
+
 Eigen::MatrixX3d place(const Eigen::MatrixX3d& shape, const Eigen::Matrix3d& r, const Eigen::Vector3d& at) {
   Eigen::MatrixX3d out = shape * r.transpose();
   out.rowwise() += at.transpose();
@@ -101,21 +129,29 @@ Eigen::MatrixX3d place(const Eigen::MatrixX3d& shape, const Eigen::Matrix3d& r, 
 }
 
 // Orientations tried for a limb about its joint: identity plus rotations of
-// 30..180 degrees about 32 axes spread over the sphere (about 30 degrees apart).
-const std::vector<Eigen::Matrix3d>& limb_rotations() {
-  static const std::vector<Eigen::Matrix3d> rotations = [] {
-    std::vector<Eigen::Matrix3d> r{Eigen::Matrix3d::Identity()};
+// 30..180 degrees about 32 axes spread over the sphere (about 30 degrees apart),
+// each with its angle in half-turns (what the turn prior weighs, computed once).
+struct LimbRotations {
+  std::vector<Eigen::Matrix3d> rotations;
+  std::vector<double> half_turns;
+};
+
+const LimbRotations& limb_rotations() {
+  static const LimbRotations limb = [] {
+    LimbRotations l;
+    l.rotations.push_back(Eigen::Matrix3d::Identity());
     const int axes = 32;
     for (int i = 0; i < axes; ++i) {
       const double z = 1.0 - (2.0 * i + 1.0) / axes;
       const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
       const double phi = i * kPi * (3.0 - std::sqrt(5.0));
       const Eigen::Vector3d axis(rho * std::cos(phi), rho * std::sin(phi), z);
-      for (int k = 1; k <= 6; ++k) r.push_back(Eigen::AngleAxisd(k * kPi / 6.0, axis).toRotationMatrix());
+      for (int k = 1; k <= 6; ++k) l.rotations.push_back(Eigen::AngleAxisd(k * kPi / 6.0, axis).toRotationMatrix());
     }
-    return r;
+    for (const auto& r : l.rotations) l.half_turns.push_back(half_turns(r));
+    return l;
   }();
-  return rotations;
+  return limb;
 }
 
 // Fits one segment (its own markers, and the joint pivot when it has a
@@ -125,15 +161,26 @@ class SegmentFitter {
   SegmentFitter(const Eigen::MatrixX3d& rest, const Eigen::MatrixX3d& points, double gate)
       : rest_(rest), points_(points), gate_(gate), taken_(static_cast<size_t>(points.rows()), 0) {}
 
-  // Summed truncated squared distance of the predicted markers to their nearest free points.
-  double nearest_cost(const RigidTransform& pose, const std::vector<int>& own) const {
+  // The free points within `reach` of `centre`: every point a segment turning
+  // about a pivot at `centre` can bring one of its markers within the gate of.
+  std::vector<Eigen::Index> free_within(const Eigen::Vector3d& centre, double reach) const {
+    std::vector<Eigen::Index> near;
+    for (Eigen::Index p = 0; p < points_.rows(); ++p)
+      if (!taken_[static_cast<size_t>(p)] && (points_.row(p).transpose() - centre).norm() <= reach) near.push_back(p);
+    return near;
+  }
+
+  // Summed truncated squared distance of the predicted markers to their
+  // nearest free points, among `near` (free_within: the others are beyond the
+  // gate of every marker and would not lower a term).
+  double nearest_cost(const RigidTransform& pose, const std::vector<int>& own,
+                      const std::vector<Eigen::Index>& near) const {
     const double g2 = gate_ * gate_;
     double total = 0.0;
     for (int m : own) {
       const Eigen::Vector3d x = pose.apply(rest_.row(m).transpose());
       double best = g2;
-      for (Eigen::Index p = 0; p < points_.rows(); ++p)
-        if (!taken_[static_cast<size_t>(p)]) best = std::min(best, (points_.row(p).transpose() - x).squaredNorm());
+      for (Eigen::Index p : near) best = std::min(best, (points_.row(p).transpose() - x).squaredNorm());
       total += best;
     }
     return total;
@@ -232,10 +279,7 @@ Eigen::MatrixX3d fit_segments(const BodyModel& body, const RigidTransform& whole
       // the arm about a shoulder marker): a half-turn costs half a gate^2 per
       // marker, less than one marker left unmatched.
       const double g2 = gate * gate;
-      auto turn_cost = [&](const Eigen::Matrix3d& relative) {
-        const double angle = Eigen::AngleAxisd(relative).angle() / kPi;
-        return 0.5 * g2 * angle * angle * static_cast<double>(own.size());
-      };
+      auto turn_cost = [&](double angle) { return 0.5 * g2 * angle * angle * static_cast<double>(own.size()); };
       // A limb of another build is longer or shorter than the template's:
       // its own scale about the joint is tried within human proportions,
       // with a prior like the turn's so the template's size wins a tie.
@@ -249,10 +293,13 @@ Eigen::MatrixX3d fit_segments(const BodyModel& body, const RigidTransform& whole
         bool operator<(const Candidate& o) const { return cost < o.cost; }
       };
       std::vector<Candidate> ranked;
-      const auto& rotations = limb_rotations();
+      const auto& rotations = limb_rotations().rotations;
+      const auto& turns = limb_rotations().half_turns;
+      std::vector<Eigen::Matrix3d> turned(rotations.size());
+      for (size_t r = 0; r < rotations.size(); ++r) turned[r] = rotations[r] * parent.rotation;
       auto posed = [&](size_t r, size_t k) {
         RigidTransform t = parent;
-        t.rotation = rotations[r] * parent.rotation;
+        t.rotation = turned[r];
         t.scale = parent.scale * kLimbScales[k];
         t.translation = pivot - t.scale * (t.rotation * rest.row(pivot_marker).transpose());
         return t;
@@ -260,17 +307,27 @@ Eigen::MatrixX3d fit_segments(const BodyModel& body, const RigidTransform& whole
       // One marker about a joint can reach any point in a shell once its
       // length is free: only a limb with two or more markers gets a scale.
       const size_t sizes = own.size() >= 2 ? kLimbScales.size() : 1;
+      std::vector<double> size_costs(sizes);
+      for (size_t k = 0; k < sizes; ++k) size_costs[k] = size_cost(kLimbScales[k]);
+      // Turned about the pivot, a marker stays at its template distance from
+      // it times the scale: points farther than the largest such distance
+      // plus the gate are out of every orientation's reach (a millimetre
+      // spare for rounding).
+      double radius = 0.0;
+      for (int m : own) radius = std::max(radius, (rest.row(m) - rest.row(pivot_marker)).norm());
+      double largest = 0.0;
+      for (size_t k = 0; k < sizes; ++k) largest = std::max(largest, parent.scale * kLimbScales[k]);
+      const std::vector<Eigen::Index> near = fitter.free_within(pivot, largest * radius + gate + 1e-3);
       for (size_t k = 0; k < sizes; ++k)
         for (size_t r = 0; r < rotations.size(); ++r)
-          ranked.push_back(
-              {fitter.nearest_cost(posed(r, k), own) + turn_cost(rotations[r]) + size_cost(kLimbScales[k]), r, k});
+          ranked.push_back({fitter.nearest_cost(posed(r, k), own, near) + turn_cost(turns[r]) + size_costs[k], r, k});
       const size_t keep = std::min<size_t>(4, ranked.size());
       std::partial_sort(ranked.begin(), ranked.begin() + static_cast<long>(keep), ranked.end());
       double best = std::numeric_limits<double>::infinity();
       for (size_t k = 0; k < keep; ++k) {
         double c = 0.0;
         RigidTransform t = fitter.refine(posed(ranked[k].rotation, ranked[k].size), own, pivot_marker, &pivot, &c);
-        c += turn_cost(t.rotation * parent.rotation.transpose()) + size_cost(kLimbScales[ranked[k].size]);
+        c += turn_cost(half_turns(t.rotation * parent.rotation.transpose())) + size_costs[ranked[k].size];
         if (c < best) best = c, pose[f] = t;
       }
     }
@@ -387,22 +444,23 @@ double labels_structure_cost(const BodyModel& body, const FramePoints& fp, const
 double search_yaw(const Eigen::MatrixX3d& upright_template, const Eigen::MatrixX3d& points, const Eigen::Vector3d& up,
                   double gate, double* cost) {
   const Eigen::Vector3d centre = points.colwise().mean().transpose();
-  auto cost_at = [&](double yaw) {
+  // A turn is only taken below the best so far: one whose bound reaches it is not solved.
+  auto cost_at = [&](double yaw, double beaten) {
     const Eigen::Matrix3d r = Eigen::AngleAxisd(yaw, up).toRotationMatrix();
-    return assignment_cost(place(upright_template, r, centre), points, gate, nullptr);
+    return assignment_cost(place(upright_template, r, centre), points, gate, nullptr, beaten);
   };
   // A 15 degree grid cannot step over the basin of a body-sized template;
   // halving steps then settle to about a degree.
   double step = kPi / 12.0;
-  double best_yaw = 0.0, best = cost_at(0.0);
+  double best_yaw = 0.0, best = cost_at(0.0, std::numeric_limits<double>::infinity());
   for (int k = 1; k < 24; ++k) {
-    const double c = cost_at(k * step);
+    const double c = cost_at(k * step, best);
     if (c < best) best = c, best_yaw = k * step;
   }
   for (int round = 0; round < 4; ++round) {
     step *= 0.5;
     for (double yaw : {best_yaw - step, best_yaw + step}) {
-      const double c = cost_at(yaw);
+      const double c = cost_at(yaw, best);
       if (c < best) best = c, best_yaw = yaw;
     }
   }
