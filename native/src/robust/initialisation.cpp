@@ -161,26 +161,28 @@ class SegmentFitter {
   SegmentFitter(const Eigen::MatrixX3d& rest, const Eigen::MatrixX3d& points, double gate)
       : rest_(rest), points_(points), gate_(gate), taken_(static_cast<size_t>(points.rows()), 0) {}
 
-  // The free points within `reach` of `centre`: every point a segment turning
-  // about a pivot at `centre` can bring one of its markers within the gate of.
-  std::vector<Eigen::Index> free_within(const Eigen::Vector3d& centre, double reach) const {
-    std::vector<Eigen::Index> near;
+  // The free points whose distance from `centre` is within `slack` of
+  // `radius`: the only points a marker held at `radius` from a pivot at
+  // `centre` can come within `slack` of, however the segment turns.
+  std::vector<Eigen::Index> free_in_shell(const Eigen::Vector3d& centre, double radius, double slack) const {
+    std::vector<Eigen::Index> shell;
     for (Eigen::Index p = 0; p < points_.rows(); ++p)
-      if (!taken_[static_cast<size_t>(p)] && (points_.row(p).transpose() - centre).norm() <= reach) near.push_back(p);
-    return near;
+      if (!taken_[static_cast<size_t>(p)] && std::abs((points_.row(p).transpose() - centre).norm() - radius) <= slack)
+        shell.push_back(p);
+    return shell;
   }
 
   // Summed truncated squared distance of the predicted markers to their
-  // nearest free points, among `near` (free_within: the others are beyond the
-  // gate of every marker and would not lower a term).
+  // nearest free points, each marker among its candidates (free_in_shell: the
+  // other points are beyond its gate and would not lower its term).
   double nearest_cost(const RigidTransform& pose, const std::vector<int>& own,
-                      const std::vector<Eigen::Index>& near) const {
+                      const std::vector<std::vector<Eigen::Index>>& candidates) const {
     const double g2 = gate_ * gate_;
     double total = 0.0;
-    for (int m : own) {
-      const Eigen::Vector3d x = pose.apply(rest_.row(m).transpose());
+    for (size_t i = 0; i < own.size(); ++i) {
+      const Eigen::Vector3d x = pose.apply(rest_.row(own[i]).transpose());
       double best = g2;
-      for (Eigen::Index p : near) best = std::min(best, (points_.row(p).transpose() - x).squaredNorm());
+      for (Eigen::Index p : candidates[i]) best = std::min(best, (points_.row(p).transpose() - x).squaredNorm());
       total += best;
     }
     return total;
@@ -310,17 +312,18 @@ Eigen::MatrixX3d fit_segments(const BodyModel& body, const RigidTransform& whole
       std::vector<double> size_costs(sizes);
       for (size_t k = 0; k < sizes; ++k) size_costs[k] = size_cost(kLimbScales[k]);
       // Turned about the pivot, a marker stays at its template distance from
-      // it times the scale: points farther than the largest such distance
-      // plus the gate are out of every orientation's reach (a millimetre
-      // spare for rounding).
-      double radius = 0.0;
-      for (int m : own) radius = std::max(radius, (rest.row(m) - rest.row(pivot_marker)).norm());
-      double largest = 0.0;
-      for (size_t k = 0; k < sizes; ++k) largest = std::max(largest, parent.scale * kLimbScales[k]);
-      const std::vector<Eigen::Index> near = fitter.free_within(pivot, largest * radius + gate + 1e-3);
-      for (size_t k = 0; k < sizes; ++k)
+      // it times the scale, so only points at about that distance from the
+      // pivot can be within its gate (a millimetre spare for rounding).
+      std::vector<std::vector<Eigen::Index>> candidates(own.size());
+      for (size_t k = 0; k < sizes; ++k) {
+        for (size_t i = 0; i < own.size(); ++i) {
+          const double radius = parent.scale * kLimbScales[k] * (rest.row(own[i]) - rest.row(pivot_marker)).norm();
+          candidates[i] = fitter.free_in_shell(pivot, radius, gate + 1e-3);
+        }
         for (size_t r = 0; r < rotations.size(); ++r)
-          ranked.push_back({fitter.nearest_cost(posed(r, k), own, near) + turn_cost(turns[r]) + size_costs[k], r, k});
+          ranked.push_back(
+              {fitter.nearest_cost(posed(r, k), own, candidates) + turn_cost(turns[r]) + size_costs[k], r, k});
+      }
       const size_t keep = std::min<size_t>(4, ranked.size());
       std::partial_sort(ranked.begin(), ranked.begin() + static_cast<long>(keep), ranked.end());
       double best = std::numeric_limits<double>::infinity();
