@@ -5,6 +5,10 @@
 // when the take shows the difference the template's way elsewhere; left
 // alone when the take mostly shows it the other way, when the difference
 // turns over along the trajectories, or when the distances follow the pose.
+// On the stick figure: a pair exchanged over the whole take, a head labeled
+// round in a cycle, and a swinging arm's pair exchanged over a stretch,
+// told by differences that follow the pose but stay large.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -172,34 +176,99 @@ TEST(RobustWitnessCheck, AMarkerWhoseDistancesFollowThePoseIsNoWitness) {
   EXPECT_EQ(x.labels, x.right);
 }
 
+// The stick figure's frames, each turned and moved at random; `pose` may
+// move markers of the rest shape first (a limb swinging). One fragment per
+// marker, new ones from each of `cuts` for the markers in `cut`.
+struct FigureTake {
+  SkeletonModel model = robust_test::figure();
+  int markers = model.marker_count(), frames = 60;
+  std::vector<float> xyz;
+  std::vector<std::int32_t> right, fragments;
+  template <class Pose>
+  FigureTake(std::mt19937& rng, Pose pose, const std::vector<int>& cut, const std::vector<int>& cuts) {
+    for (int f = 0; f < frames; ++f) {
+      const Eigen::MatrixX3d x = robust_test::random_rigid_pose(pose(model.rest(), f), rng, 0.001, 2.0);
+      for (Eigen::Index r = 0; r < x.rows(); ++r)
+        for (int c = 0; c < 3; ++c) xyz.push_back(static_cast<float>(x(r, c)));
+      int piece = 0;
+      for (int c : cuts) piece += f >= c;
+      for (int m = 0; m < markers; ++m) {
+        right.push_back(m);
+        const bool is_cut = std::find(cut.begin(), cut.end(), m) != cut.end();
+        fragments.push_back(is_cut ? markers * (1 + piece) + m : m);
+      }
+    }
+  }
+  int check(std::vector<std::int32_t>& labels) const {
+    const BodyModel body(model);
+    const PointFrames take{xyz.data(), frames, markers};
+    return exchange_witnessed_stretches(body, take, fragments.data(), labels.data(), 0.012 * body.height());
+  }
+};
+
 // The stick figure turned and moved at random, every frame rigid: its left
 // arm's two markers exchanged over the whole take (as a start from a
 // template of another build can leave them) are undone, as the torso's three
 // markers are each nearer one of the two by 10-25 cm in every frame; right
 // labels stay.
 TEST(RobustWitnessCheck, APairExchangedOverTheWholeTakeIsUndoneByItsWitnesses) {
-  const SkeletonModel model = robust_test::figure();
-  const BodyModel body(model);
-  const int markers = model.marker_count(), frames = 60, al1 = 15, al2 = 16;
   std::mt19937 rng(12);
-  std::vector<float> xyz;
-  for (int f = 0; f < frames; ++f) {
-    const Eigen::MatrixX3d x = robust_test::random_rigid_pose(model.rest(), rng, 0.001, 2.0);
-    for (Eigen::Index r = 0; r < x.rows(); ++r)
-      for (int c = 0; c < 3; ++c) xyz.push_back(static_cast<float>(x(r, c)));
+  const FigureTake t(rng, [](const Eigen::MatrixX3d& rest, int) { return rest; }, {}, {});
+  const int al1 = 15, al2 = 16;
+  std::vector<std::int32_t> labels = t.right;
+  for (int f = 0; f < t.frames; ++f)
+    std::swap(labels[static_cast<size_t>(f * t.markers + al1)], labels[static_cast<size_t>(f * t.markers + al2)]);
+  EXPECT_EQ(t.check(labels), 1);
+  EXPECT_EQ(labels, t.right);
+  EXPECT_EQ(t.check(labels), 0);
+  EXPECT_EQ(labels, t.right);
+}
+
+// The head's three markers labeled round in a cycle over the whole take
+// (each on the next one's point: a turn of the triangle in its plane, which
+// no mirror check sees and a template of another subject's head can prefer):
+// two exchanges undo it, as the torso's markers tell every two of the three
+// apart by centimetres.
+TEST(RobustWitnessCheck, AHeadLabeledRoundInACycleIsUndone) {
+  std::mt19937 rng(13);
+  const FigureTake t(rng, [](const Eigen::MatrixX3d& rest, int) { return rest; }, {}, {});
+  const int h1 = 6, h2 = 7, h3 = 8;
+  std::vector<std::int32_t> labels = t.right;
+  for (int f = 0; f < t.frames; ++f) {
+    labels[static_cast<size_t>(f * t.markers + h1)] = h2;
+    labels[static_cast<size_t>(f * t.markers + h2)] = h3;
+    labels[static_cast<size_t>(f * t.markers + h3)] = h1;
   }
-  const PointFrames take{xyz.data(), frames, markers};
-  std::vector<std::int32_t> right, fragments;
-  for (int f = 0; f < frames; ++f)
-    for (int m = 0; m < markers; ++m) right.push_back(m), fragments.push_back(m);
-  std::vector<std::int32_t> labels = right;
-  for (int f = 0; f < frames; ++f)
-    std::swap(labels[static_cast<size_t>(f * markers + al1)], labels[static_cast<size_t>(f * markers + al2)]);
-  const double tolerance = 0.012 * body.height();
-  EXPECT_EQ(exchange_witnessed_stretches(body, take, fragments.data(), labels.data(), tolerance), 1);
-  EXPECT_EQ(labels, right);
-  EXPECT_EQ(exchange_witnessed_stretches(body, take, fragments.data(), labels.data(), tolerance), 0);
-  EXPECT_EQ(labels, right);
+  EXPECT_GE(t.check(labels), 2);
+  EXPECT_EQ(labels, t.right);
+}
+
+// The left arm swinging 1.2 rad either way about its shoulder, at random:
+// its distances to the torso markers change by centimetres, so no torso
+// marker is a steady witness, but the arm's upper marker stays centimetres
+// nearer each of them than its lower one. Its two labels exchanged over a
+// stretch of their own trajectories (frames 20-39) are undone there.
+TEST(RobustWitnessCheck, APairExchangedOverAStretchIsUndoneByLargeDifferencesThatFollowThePose) {
+  std::mt19937 rng(14);
+  std::uniform_real_distribution<double> swing(-1.2, 1.2);
+  const int al1 = 15, al2 = 16;
+  const Eigen::Vector3d shoulder(-0.22, 0.0, 1.4);
+  const FigureTake t(rng,
+                     [&](Eigen::MatrixX3d rest, int) {
+                       const Eigen::Matrix3d turn =
+                           Eigen::AngleAxisd(swing(rng), Eigen::Vector3d::UnitX()).toRotationMatrix();
+                       for (int m : {al1, al2})
+                         rest.row(m) = (shoulder + turn * (rest.row(m).transpose() - shoulder)).transpose();
+                       return rest;
+                     },
+                     {al1, al2}, {20, 40});
+  std::vector<std::int32_t> labels = t.right;
+  for (int f = 20; f < 40; ++f)
+    std::swap(labels[static_cast<size_t>(f * t.markers + al1)], labels[static_cast<size_t>(f * t.markers + al2)]);
+  EXPECT_EQ(t.check(labels), 1);
+  EXPECT_EQ(labels, t.right);
+  EXPECT_EQ(t.check(labels), 0);
+  EXPECT_EQ(labels, t.right);
 }
 
 }  // namespace

@@ -37,6 +37,8 @@ constexpr double kNoise = 0.1;
 // this share of them the other way round.
 constexpr Index kMinWholeTake = 50;
 constexpr double kWholeShare = 0.95;
+// Whole-take exchanges per segment at most: any order of four markers.
+constexpr int kWholeTakeRounds = 3;
 
 struct Moments {
   Index n = 0;
@@ -62,12 +64,31 @@ struct Witness {
   bool last_agreed = false;
   double size = 0.0, spread = 0.0;  // the agreeing frames' mean and sd; size 0: no witness
   Moments stretch;  // the open stretch's frames
+  // The open stretch's frames, and those where D is a tolerance or more the
+  // template's way (shown) or the other (opposed): what a witness whose
+  // distances follow the pose still tells when the difference is large.
+  Index far_seen = 0, far_shown = 0, far_opposed = 0;
+  double far_opposed_sum = 0.0;
+  // Over the take: how often D turned over by a tolerance either way with
+  // all three labels on the same fragments (a foot's markers seen from the
+  // shank at push-off: the pose, not the labels).
+  Index far_flips = 0;
+  // Frames where D is within a tolerance of zero: a difference the pose
+  // takes through zero (the hip flexing between an ASIS and a PSIS seen from
+  // the thigh) is no witness by its sign, however large elsewhere.
+  Index far_near = 0;
+  std::array<std::int32_t, 3> far_last_fragments{-1, -1, -1};
+  int far_last_state = 0;
 };
 
 struct Pair {
   int set = -1, a = -1, b = -1;
   bool told_apart = false;  // by the segment's other markers: whole takes only
   std::vector<size_t> witnesses;
+  // Witnesses whose template difference is a tolerance or more, steady or
+  // not, and the tolerance they are judged by.
+  std::vector<size_t> far;
+  double tolerance = 0.0;
   Moments length;  // |a - b| in the take as labeled
   // The open stretch: its first frame (-1 = none), the fragments of a's and
   // b's points, and which of the two is labeled when the other's point is
@@ -143,7 +164,8 @@ double difference(const PointFrames& take, Index f, Index sa, Index sb, Index se
 // fragments and are told apart from the other sign, and at what size; how
 // far apart each pair is.
 bool measure_witnesses(const PointFrames& take, const std::int32_t* fragments, LabelSlots& slot,
-                       std::vector<Pair>& pairs, std::vector<Witness>& witnesses, double noise, double steady) {
+                       std::vector<Pair>& pairs, std::vector<Witness>& witnesses, double noise, double steady,
+                       double tolerance) {
   auto fragment = [&](Index f, Index s) { return fragments ? fragments[take.cell(f, s)] : std::int32_t{-1}; };
   for (Index f = 0; f < take.frames; ++f) {
     slot.frame(f);
@@ -160,6 +182,12 @@ bool measure_witnesses(const PointFrames& take, const std::int32_t* fragments, L
       const std::array<std::int32_t, 3> frags{fragment(f, sa), fragment(f, sb), fragment(f, se)};
       if (w.last_frame == f - 1 && frags == w.last_fragments && (v > 0.0) != w.last_agreed) ++w.flips;
       w.last_frame = f, w.last_fragments = frags, w.last_agreed = v > 0.0;
+      const int state = v >= tolerance ? 1 : v <= -tolerance ? -1 : 0;
+      w.far_near += state == 0 ? 1 : 0;
+      if (frags != w.far_last_fragments) w.far_last_state = 0;
+      if (state != 0 && w.far_last_state != 0 && state != w.far_last_state) ++w.far_flips;
+      if (state != 0) w.far_last_state = state;
+      w.far_last_fragments = frags;
     }
   }
   bool any = false;
@@ -187,7 +215,22 @@ struct Evidence {
 };
 
 Evidence judge(const Pair& p, const std::vector<Witness>& witnesses, double noise) {
-  Evidence out;
+  Evidence out, far;
+  for (size_t wi : p.far) {
+    const Witness& w = witnesses[wi];
+    if (w.far_seen < kMinStretch) continue;
+    const double seen = static_cast<double>(w.far_seen);
+    if (static_cast<double>(w.far_shown) >= kWholeShare * seen) return {};
+    if (static_cast<double>(w.far_opposed) < kWholeShare * seen) continue;
+    // Exchanged, the difference is about the take's the other way round (as
+    // the template's where the take never shows it so); far from that it is
+    // a third point's (a label on a ghost), no exchange of the two.
+    const double size = w.agree.n >= kMinTakeFrames ? w.agree.mean() : w.template_size;
+    const double opposed = w.far_opposed_sum / static_cast<double>(w.far_opposed);
+    if (opposed < kMinShare * size || opposed > size / kMinShare) return {};
+    ++far.against;
+    far.mismatch += std::abs(opposed / size - 1.0);
+  }
   for (size_t wi : p.witnesses) {
     const Witness& w = witnesses[wi];
     const Moments& m = w.stretch;
@@ -205,7 +248,8 @@ Evidence judge(const Pair& p, const std::vector<Witness>& witnesses, double nois
     }
   }
   out.exchanged = out.against > 0 && out.against >= std::min<int>(2, static_cast<int>(p.witnesses.size()));
-  return out;
+  far.exchanged = far.against >= 2;
+  return out.exchanged || !far.exchanged ? out : far;
 }
 
 // A stretch a pair's witnesses show exchanged. lone >= 0: one of the two
@@ -314,20 +358,35 @@ int exchange_witnessed_stretches(const BodyModel& body, const PointFrames& take,
   candidates(body, tolerance, pairs, witnesses);
   if (pairs.empty()) return 0;
   LabelSlots slot(take, labels, body.marker_count());
-  bool any = measure_witnesses(take, fragments, slot, pairs, witnesses, noise, steady);
+  bool any = measure_witnesses(take, fragments, slot, pairs, witnesses, noise, steady, tolerance);
   // Whole takes first, over every pair of a segment (a template of another
-  // build can tell a pair apart by lengths that mislead), then the
-  // stretches, measured again on the labels as they are after if any changed.
-  const int whole = exchange_whole_takes(pairs, witnesses, body, take, labels, tolerance);
-  if (whole > 0) {
+  // build can tell a pair apart by lengths that mislead), again on the
+  // labels as they are after each exchange (a cycle of three labels takes
+  // two), then the stretches, measured on the labels as they are then.
+  int whole = 0;
+  for (int round = 0; round < kWholeTakeRounds; ++round) {
+    const int now = exchange_whole_takes(pairs, witnesses, body, take, labels, tolerance);
+    if (now == 0) break;
+    whole += now;
     pairs.clear();
     witnesses.clear();
     candidates(body, tolerance, pairs, witnesses);
-    any = measure_witnesses(take, fragments, slot, pairs, witnesses, noise, steady);
+    any = measure_witnesses(take, fragments, slot, pairs, witnesses, noise, steady, tolerance);
   }
-  if (!any) return whole;
-  // The stretches: only pairs the segment's other markers do not tell apart
-  // (the rest are the pair check's).
+  // The stretches: by large differences any pair; by steady witnesses only
+  // pairs the segment's other markers do not tell apart (the rest are the
+  // pair check's).
+  for (Pair& p : pairs) {
+    p.tolerance = tolerance;
+    for (size_t wi : p.witnesses) {
+      const Witness& w = witnesses[wi];
+      const auto seen = static_cast<double>(w.agree.n + w.against);
+      if (w.template_size >= tolerance && static_cast<double>(w.far_flips) <= kMaxFlipShare * seen &&
+          static_cast<double>(w.far_near) <= (1.0 - kWholeShare) * seen)
+        p.far.push_back(wi);
+    }
+  }
+  if (!any && std::all_of(pairs.begin(), pairs.end(), [](const Pair& p) { return p.far.empty(); })) return whole;
   for (Pair& p : pairs)
     if (p.told_apart) p.witnesses.clear();
   for (Pair& p : pairs)
@@ -343,6 +402,11 @@ int exchange_witnessed_stretches(const BodyModel& body, const PointFrames& take,
       if (e.exchanged) found.push_back({k, p.begin, end, e, p.lone, p.lone == p.a ? p.frag_b : p.frag_a});
     }
     for (size_t wi : p.witnesses) witnesses[wi].stretch = Moments{};
+    for (size_t wi : p.far) {
+      Witness& w = witnesses[wi];
+      w.far_seen = w.far_shown = w.far_opposed = 0;
+      w.far_opposed_sum = 0.0;
+    }
     p.begin = -1;
   };
   auto fragment = [&](Index f, Index s) { return fragments ? fragments[take.cell(f, s)] : std::int32_t{-1}; };
@@ -354,7 +418,7 @@ int exchange_witnessed_stretches(const BodyModel& body, const PointFrames& take,
     slot.frame(f);
     for (size_t k = 0; k < pairs.size(); ++k) {
       Pair& p = pairs[k];
-      if (p.witnesses.empty()) continue;
+      if (p.witnesses.empty() && p.far.empty()) continue;
       Index sa = slot[p.a], sb = slot[p.b];
       int lone = -1;
       if (fragments && (sa < 0) != (sb < 0) && p.length.n > 0) {
@@ -376,6 +440,14 @@ int exchange_witnessed_stretches(const BodyModel& body, const PointFrames& take,
       for (size_t wi : p.witnesses) {
         Witness& w = witnesses[wi];
         if (slot[w.e] >= 0) w.stretch.add(w.sign * difference(take, f, sa, sb, slot[w.e]));
+      }
+      for (size_t wi : p.far) {
+        Witness& w = witnesses[wi];
+        if (slot[w.e] < 0) continue;
+        const double v = w.sign * difference(take, f, sa, sb, slot[w.e]);
+        ++w.far_seen;
+        w.far_shown += v >= p.tolerance ? 1 : 0;
+        if (v <= -p.tolerance) ++w.far_opposed, w.far_opposed_sum -= v;
       }
     }
   }

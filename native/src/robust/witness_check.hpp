@@ -33,14 +33,24 @@ namespace mocaplabel::robust {
 // when its witnesses show D the other way round beyond doubt (the mean at
 // least half the take's size the other way, four standard errors from zero;
 // two witnesses where the pair has two) and none shows it as labeled; one
-// decision per segment and frame, the best shown.
+// decision per segment and frame, the best shown. Witnesses whose distances
+// follow the pose still tell where the difference is large: any pair's
+// stretch is also exchanged when two of them or more, their template
+// differences a tolerance or more and never turned over by a tolerance
+// either way along the fragments (a foot's markers seen from the shank at
+// push-off are), show D the other way round by a tolerance in 95 % of its
+// frames, at half to twice its size elsewhere in the take (more or less is
+// a third point, a label on a ghost), and none shows it as labeled so.
 // Before the stretches, whole takes: any two own markers of a segment are
 // exchanged over the take when two witnesses or more (no steadiness asked)
 // show D the other way round in 95 % of its frames or more, by a tolerance
 // or more (the template's difference that large too), and none shows it as
-// labeled so; one pair per segment (none where two are shown alike): a
-// template of another subject can start a pair exchanged that no stretch
-// shows (the shank's upper and front markers, with 2 mm of noise).
+// labeled so; one pair per segment (none where two are shown alike), again
+// on the labels as they are then until no pair is shown (three markers
+// labeled round in a cycle take two exchanges): a template of another
+// subject can start a pair exchanged that no stretch shows (the shank's
+// upper and front markers, with 2 mm of noise), or a head's three markers
+// turned round, which another subject's head shape can fit better.
 // fragments: (frames x points) trajectory ids, -1 = none; may be null.
 // labels: (frames x points), updated in place. tolerance: the length
 // tolerance (metres, at the template's size). Returns how many stretches
