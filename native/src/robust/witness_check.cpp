@@ -37,8 +37,9 @@ constexpr double kNoise = 0.1;
 // this share of them the other way round.
 constexpr Index kMinWholeTake = 50;
 constexpr double kWholeShare = 0.95;
-// Whole-take exchanges per segment at most: any order of four markers.
-constexpr int kWholeTakeRounds = 3;
+// Rounds of the check at most, each on the labels the last left: any order
+// of four markers of a segment is three exchanges.
+constexpr int kRounds = 3;
 
 struct Moments {
   Index n = 0;
@@ -349,8 +350,11 @@ int exchange_whole_takes(const std::vector<Pair>& pairs, const std::vector<Witne
 
 }  // namespace
 
-int exchange_witnessed_stretches(const BodyModel& body, const PointFrames& take, const std::int32_t* fragments,
-                                 std::int32_t* labels, double tolerance) {
+namespace {
+
+// One round: whole takes, then stretches, on the labels as they are.
+int witness_round(const BodyModel& body, const PointFrames& take, const std::int32_t* fragments, std::int32_t* labels,
+                  double tolerance) {
   const double noise = kNoise * tolerance;
   const double steady = tracker_detail::kSteadyJointSpread * tolerance;
   std::vector<Pair> pairs;
@@ -360,14 +364,10 @@ int exchange_witnessed_stretches(const BodyModel& body, const PointFrames& take,
   LabelSlots slot(take, labels, body.marker_count());
   bool any = measure_witnesses(take, fragments, slot, pairs, witnesses, noise, steady, tolerance);
   // Whole takes first, over every pair of a segment (a template of another
-  // build can tell a pair apart by lengths that mislead), again on the
-  // labels as they are after each exchange (a cycle of three labels takes
-  // two), then the stretches, measured on the labels as they are then.
-  int whole = 0;
-  for (int round = 0; round < kWholeTakeRounds; ++round) {
-    const int now = exchange_whole_takes(pairs, witnesses, body, take, labels, tolerance);
-    if (now == 0) break;
-    whole += now;
+  // build can tell a pair apart by lengths that mislead), then the
+  // stretches, measured again on the labels as they are after if any changed.
+  const int whole = exchange_whole_takes(pairs, witnesses, body, take, labels, tolerance);
+  if (whole > 0) {
     pairs.clear();
     witnesses.clear();
     candidates(body, tolerance, pairs, witnesses);
@@ -472,6 +472,19 @@ int exchange_witnessed_stretches(const BodyModel& body, const PointFrames& take,
     else shift(pairs[c.pair], c, take, fragments, labels);
   }
   return whole + static_cast<int>(taken.size());
+}
+
+}  // namespace
+
+int exchange_witnessed_stretches(const BodyModel& body, const PointFrames& take, const std::int32_t* fragments,
+                                 std::int32_t* labels, double tolerance) {
+  int total = 0;
+  for (int round = 0; round < kRounds; ++round) {
+    const int now = witness_round(body, take, fragments, labels, tolerance);
+    if (now == 0) break;
+    total += now;
+  }
+  return total;
 }
 
 }  // namespace mocaplabel::robust

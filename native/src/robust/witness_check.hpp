@@ -45,12 +45,12 @@ namespace mocaplabel::robust {
 // exchanged over the take when two witnesses or more (no steadiness asked)
 // show D the other way round in 95 % of its frames or more, by a tolerance
 // or more (the template's difference that large too), and none shows it as
-// labeled so; one pair per segment (none where two are shown alike), again
-// on the labels as they are then until no pair is shown (three markers
-// labeled round in a cycle take two exchanges): a template of another
-// subject can start a pair exchanged that no stretch shows (the shank's
-// upper and front markers, with 2 mm of noise), or a head's three markers
-// turned round, which another subject's head shape can fit better.
+// labeled so; one pair per segment (none where two are shown alike): a
+// template of another subject can start a pair exchanged that no stretch
+// shows (the shank's upper and front markers, with 2 mm of noise).
+// The whole check runs again on the labels it leaves, up to three times,
+// while it exchanges any: three markers labeled round in a cycle (a head's,
+// turned round, which another subject's head shape can fit better) take two.
 // fragments: (frames x points) trajectory ids, -1 = none; may be null.
 // labels: (frames x points), updated in place. tolerance: the length
 // tolerance (metres, at the template's size). Returns how many stretches
