@@ -29,7 +29,8 @@ CASES = [
     ("rigid_fragments", "walk", "other static", "gaps10", 2, 5.0),
     ("mirror_check", "walk", "other static", "lost", 0, 5.0),
     ("shape_merge", "run", "other static", "all", 0, 4.0),
-    ("pair_check", "run", "static", "gaps10", 2, 2.0),
+    # the bench's draw 1 of the run with every damage at once: a pair the shape checks leave exchanged
+    ("pair_check", "run", "other static", "all", [2026, zlib.crc32(b"all"), 1], 3.0),
     ("shift_check", "walk", "other static", "all", 0, 0.2),
     ("fragment_vote", "run", "other static", "all", 0, 5.0),
     ("witness_check", "run", "other static", "occlusion", 1, 3.0),
