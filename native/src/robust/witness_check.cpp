@@ -68,8 +68,8 @@ struct Witness {
   // The open stretch's frames, and those where D is a tolerance or more the
   // template's way (shown) or the other (opposed): what a witness whose
   // distances follow the pose still tells when the difference is large.
-  Index far_seen = 0, far_shown = 0, far_opposed = 0;
-  double far_opposed_sum = 0.0;
+  Index far_seen = 0, far_shown = 0;
+  Moments far_opposed;  // -D (times the sign) in the opposed frames
   // Over the take: how often D turned over by a tolerance either way with
   // all three labels on the same fragments (a foot's markers seen from the
   // shank at push-off: the pose, not the labels).
@@ -86,10 +86,8 @@ struct Pair {
   int set = -1, a = -1, b = -1;
   bool told_apart = false;  // by the segment's other markers: whole takes only
   std::vector<size_t> witnesses;
-  // Witnesses whose template difference is a tolerance or more, steady or
-  // not, and the tolerance they are judged by.
+  // Witnesses whose template difference is a tolerance or more, steady or not.
   std::vector<size_t> far;
-  double tolerance = 0.0;
   Moments length;  // |a - b| in the take as labeled
   // The open stretch: its first frame (-1 = none), the fragments of a's and
   // b's points, and which of the two is labeled when the other's point is
@@ -222,12 +220,12 @@ Evidence judge(const Pair& p, const std::vector<Witness>& witnesses, double nois
     if (w.far_seen < kMinStretch) continue;
     const double seen = static_cast<double>(w.far_seen);
     if (static_cast<double>(w.far_shown) >= kWholeShare * seen) return {};
-    if (static_cast<double>(w.far_opposed) < kWholeShare * seen) continue;
+    if (static_cast<double>(w.far_opposed.n) < kWholeShare * seen) continue;
     // Exchanged, the difference is about the take's the other way round (as
     // the template's where the take never shows it so); far from that it is
     // a third point's (a label on a ghost), no exchange of the two.
     const double size = w.agree.n >= kMinTakeFrames ? w.agree.mean() : w.template_size;
-    const double opposed = w.far_opposed_sum / static_cast<double>(w.far_opposed);
+    const double opposed = w.far_opposed.mean();
     if (opposed < kMinShare * size || opposed > size / kMinShare) return {};
     ++far.against;
     far.mismatch += std::abs(opposed / size - 1.0);
@@ -348,10 +346,6 @@ int exchange_whole_takes(const std::vector<Pair>& pairs, const std::vector<Witne
   return exchanged;
 }
 
-}  // namespace
-
-namespace {
-
 // One round: whole takes, then stretches, on the labels as they are.
 int witness_round(const BodyModel& body, const PointFrames& take, const std::int32_t* fragments, std::int32_t* labels,
                   double tolerance) {
@@ -377,7 +371,6 @@ int witness_round(const BodyModel& body, const PointFrames& take, const std::int
   // pairs the segment's other markers do not tell apart (the rest are the
   // pair check's).
   for (Pair& p : pairs) {
-    p.tolerance = tolerance;
     for (size_t wi : p.witnesses) {
       const Witness& w = witnesses[wi];
       const auto seen = static_cast<double>(w.agree.n + w.against);
@@ -404,8 +397,8 @@ int witness_round(const BodyModel& body, const PointFrames& take, const std::int
     for (size_t wi : p.witnesses) witnesses[wi].stretch = Moments{};
     for (size_t wi : p.far) {
       Witness& w = witnesses[wi];
-      w.far_seen = w.far_shown = w.far_opposed = 0;
-      w.far_opposed_sum = 0.0;
+      w.far_seen = w.far_shown = 0;
+      w.far_opposed = Moments{};
     }
     p.begin = -1;
   };
@@ -446,8 +439,8 @@ int witness_round(const BodyModel& body, const PointFrames& take, const std::int
         if (slot[w.e] < 0) continue;
         const double v = w.sign * difference(take, f, sa, sb, slot[w.e]);
         ++w.far_seen;
-        w.far_shown += v >= p.tolerance ? 1 : 0;
-        if (v <= -p.tolerance) ++w.far_opposed, w.far_opposed_sum -= v;
+        w.far_shown += v >= tolerance ? 1 : 0;
+        if (v <= -tolerance) w.far_opposed.add(-v);
       }
     }
   }
