@@ -86,7 +86,7 @@ the volume for 1-10 s), 3000 frames at 120 Hz each, every scenario asked for, ro
 subject of its own build (height, limb lengths and marker places drawn per motion); templates:
 "T-pose" (that subject's) and "other T-pose" (another build's). Targets: 99.5 % with the own T-pose
 in every scenario, 99 % with the other (up to 5 % gaps). The summary adds the slowest take's
-frames per second. Written to its own section of bench/RESULTS.md.
+frames per second, timed alone. Written to its own section of bench/RESULTS.md.
 
 --param KEY=VALUE (repeatable) sets a parameter of the robust method, e.g. chain_check=false to
 see what a stage is worth (docs/labeling.md lists the stages and their switches).
@@ -97,9 +97,11 @@ marker samples right in every scenario up to 10 % gaps and 99.5 % at 20 % gaps; 
 template (static, other static, other take; the synthetic T-pose) at least 99.5 % in every
 scenario, the 10 % and 20 % gap cells reported but not judged; with every template at most 0.5 %
 of the ghosts labeled and at least 99 % right from the 5th frame back ("arm", "lost"). The last
-lines say how many robust cells meet their target, the worst cell per template kind and the wall
-time. --write-results also writes the tables into bench/RESULTS.md. Exits 0 and says so when the
-data folder is absent.
+lines say how many robust cells meet their target, the worst cell per template kind, the slowest
+draw's frames per second (the five slowest rows' slowest draws relabeled alone in the main process
+once the workers are done, as bench/speed.py times its takes; beside the other workers a draw runs
+slower than it labels) and the wall time. --write-results also writes the tables into
+bench/RESULTS.md. Exits 0 and says so when the data folder is absent.
 """
 
 from __future__ import annotations
@@ -395,7 +397,10 @@ def run_draw(index, scenario, draw_number, kinds, methods):
     for kind, method in runs_of(take, scenario, kinds, methods):
         # the own template carries the renamed labels: its runs say nothing of the recorded ones
         recorded = take.renamed if kind != "own" else None
-        out.append((kind, method, label_and_score(method, take.templates[kind], take, draw, recorded)))
+        scores = label_and_score(method, take.templates[kind], take, draw, recorded)
+        if scores is not None:
+            scores["draw"] = draw_number
+        out.append((kind, method, scores))
     return out
 
 
@@ -415,9 +420,10 @@ def print_row(take, name, kind, method, results):
     mean = float(np.mean([r["markers"] for r in results]))
     seconds = float(np.mean([r["seconds"] for r in results]))
     recorded = min(r["recorded"] for r in results) if "recorded" in results[0] else None
+    slowest = min(results, key=lambda r: r["frames_labeled"] / r["seconds"])
     RESULTS.append({"row": row, "scenario": name, "template": kind, "method": method, "markers": worst("markers"),
                     "ghosts": max(ghosts) if ghosts else None, "back": min(arms) if arms else None,
-                    "fps": min(r["frames_labeled"] / r["seconds"] for r in results)})
+                    "fps": slowest["frames_labeled"] / slowest["seconds"], "slowest draw": slowest["draw"]})
     if MARKDOWN:
         pct = lambda x: f"{100 * x:.2f} %"
         as_recorded = f"as recorded {pct(recorded[0])}" if recorded else ""
@@ -739,9 +745,29 @@ def print_summary():
             worst.append(f"{kind}: {r['row']} {r['scenario']} {100 * r['markers']:.2f} %")
     print(f"\nrobust: {met} of {len(judged)} judged cells meet their target ({len(rows) - len(judged)} reported "
           f"only); worst cell per template (fewest markers right): " + "; ".join(worst))
-    slowest = min(rows, key=lambda r: r["fps"])
-    print(f"slowest draw: {slowest['row']} {slowest['scenario']} {slowest['template']}, "
-          f"{slowest['fps']:,.0f} frames/s")
+    slowest, fps = slowest_alone(rows)
+    print(f"slowest draw: {slowest['row']} {slowest['scenario']} {slowest['template']}, {fps:,.0f} frames/s "
+          f"(timed alone; {slowest['fps']:,.0f} among the bench's other processes)")
+
+
+# Draws re-timed alone at the end: beside the other workers (on cores that may share their caches
+# and clock) a draw runs slower than it labels, and bench/speed.py, whose frames/s the slowest take
+# is held to, times its takes alone.
+RETIMED = 5
+
+
+def slowest_alone(rows):
+    """The row whose slowest draw labels fewest frames per second when relabeled alone in this
+    process (the RETIMED slowest rows' slowest draws, once each, as bench/speed.py times its takes),
+    and that figure."""
+    timed = []
+    for r in sorted(rows, key=lambda r: r["fps"])[:RETIMED]:
+        take = next(t for t in LOADED if t.row == r["row"])
+        draw = make_draw(r["scenario"], take, seed_of(r["scenario"], r["slowest draw"]))
+        scores = label_and_score(r["method"], take.templates[r["template"]], take, draw)
+        timed.append((scores["frames_labeled"] / scores["seconds"], r))
+    fps, row = min(timed, key=lambda t: t[0])
+    return row, fps
 
 
 if __name__ == "__main__":
