@@ -22,6 +22,9 @@ const std::vector<double> kLimbScales{1.0, 1.0 / 1.2, 1.2, 1.0 / 1.45, 1.45};
 // The size prior at the largest factor, per marker, in gate^2: nearly one
 // marker left unmatched, so a size change must catch a point to pay off.
 constexpr double kSizePrior = 0.9;
+// Limb orientations refined (each a few rounds of assignment and rigid fit)
+// after ranking by the nearest-point cost.
+constexpr size_t kRefined = 4;
 
 // The points of a frame that can be the body: within `reach` of the
 // frame's median point, across and along the up axis. The median stays on
@@ -174,9 +177,12 @@ class SegmentFitter {
 
   // Summed truncated squared distance of the predicted markers to their
   // nearest free points, each marker among its candidates (free_in_shell: the
-  // other points are beyond its gate and would not lower its term).
+  // other points are beyond its gate and would not lower its term), plus the
+  // turn and size priors. The sum only grows marker by marker: it is
+  // returned, already `beaten` or more, from the first marker where it is.
   double nearest_cost(const RigidTransform& pose, const std::vector<int>& own,
-                      const std::vector<std::vector<Eigen::Index>>& candidates) const {
+                      const std::vector<std::vector<Eigen::Index>>& candidates, double turn_prior, double size_prior,
+                      double beaten) const {
     const double g2 = gate_ * gate_;
     double total = 0.0;
     for (size_t i = 0; i < own.size(); ++i) {
@@ -184,8 +190,9 @@ class SegmentFitter {
       double best = g2;
       for (Eigen::Index p : candidates[i]) best = std::min(best, (points_.row(p).transpose() - x).squaredNorm());
       total += best;
+      if (total + turn_prior + size_prior >= beaten) break;
     }
-    return total;
+    return total + turn_prior + size_prior;
   }
 
   // Optimal assignment of the segment's markers to free points; returns its cost.
@@ -292,7 +299,10 @@ Eigen::MatrixX3d fit_segments(const BodyModel& body, const RigidTransform& whole
       struct Candidate {
         double cost;
         size_t rotation, size;
-        bool operator<(const Candidate& o) const { return cost < o.cost; }
+        // Ties in the order tried.
+        bool operator<(const Candidate& o) const {
+          return cost != o.cost ? cost < o.cost : size != o.size ? size < o.size : rotation < o.rotation;
+        }
       };
       std::vector<Candidate> ranked;
       const auto& rotations = limb_rotations().rotations;
@@ -320,12 +330,20 @@ Eigen::MatrixX3d fit_segments(const BodyModel& body, const RigidTransform& whole
           const double radius = parent.scale * kLimbScales[k] * (rest.row(own[i]) - rest.row(pivot_marker)).norm();
           candidates[i] = fitter.free_in_shell(pivot, radius, gate + 1e-3);
         }
-        for (size_t r = 0; r < rotations.size(); ++r)
-          ranked.push_back(
-              {fitter.nearest_cost(posed(r, k), own, candidates) + turn_cost(turns[r]) + size_costs[k], r, k});
+        // Only the best kRefined are kept: an orientation whose priors, or
+        // whose priors and first markers, already cost the kRefined-th best
+        // so far or more is not ranked on (the same best, ties included).
+        for (size_t r = 0; r < rotations.size(); ++r) {
+          const double beaten = ranked.size() < kRefined ? std::numeric_limits<double>::infinity() : ranked.back().cost;
+          if (turn_cost(turns[r]) + size_costs[k] >= beaten) continue;
+          const Candidate c{
+              fitter.nearest_cost(posed(r, k), own, candidates, turn_cost(turns[r]), size_costs[k], beaten), r, k};
+          if (c.cost >= beaten) continue;
+          ranked.insert(std::upper_bound(ranked.begin(), ranked.end(), c), c);
+          if (ranked.size() > kRefined) ranked.pop_back();
+        }
       }
-      const size_t keep = std::min<size_t>(4, ranked.size());
-      std::partial_sort(ranked.begin(), ranked.begin() + static_cast<long>(keep), ranked.end());
+      const size_t keep = ranked.size();
       double best = std::numeric_limits<double>::infinity();
       for (size_t k = 0; k < keep; ++k) {
         double c = 0.0;
