@@ -220,9 +220,12 @@ class SegmentFitter {
   RigidTransform refine(RigidTransform pose, const std::vector<int>& own, int pivot_marker,
                         const Eigen::Vector3d* pivot, double* cost) const {
     const double scale = pose.scale;
-    std::vector<int> rows;
+    std::vector<int> rows, fitted;
     for (int it = 0; it < 4; ++it) {
       assign(pose, own, 2.0 * gate_, rows);
+      // The points the pose was fitted to: the fit would give the same pose.
+      if (rows == fitted) break;
+      fitted = rows;
       std::vector<Eigen::Vector3d> src, dst;
       for (size_t i = 0; i < own.size(); ++i)
         if (rows[i] >= 0)
