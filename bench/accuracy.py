@@ -98,10 +98,10 @@ template (static, other static, other take; the synthetic T-pose) at least 99.5 
 scenario, the 10 % and 20 % gap cells reported but not judged; with every template at most 0.5 %
 of the ghosts labeled and at least 99 % right from the 5th frame back ("arm", "lost"). The last
 lines say how many robust cells meet their target, the worst cell per template kind, the slowest
-draw's frames per second (the five slowest rows' slowest draws relabeled alone in the main process
-once the workers are done, the fastest of three runs each; beside the other workers a draw runs
-slower than it labels) and the wall time. --write-results also writes the tables into
-bench/RESULTS.md. Exits 0 and says so when the data folder is absent.
+draw's frames per second (the slowest draws of the ten rows with the fewest frames per CPU second,
+relabeled alone in the main process once the workers are done, the fastest of three runs each;
+beside the other workers a draw runs slower than it labels) and the wall time. --write-results
+also writes the tables into bench/RESULTS.md. Exits 0 and says so when the data folder is absent.
 """
 
 from __future__ import annotations
@@ -351,20 +351,21 @@ def label_and_score(method, model, take, draw, recorded=None):
     method not built into this module). ``recorded`` (marker index map, or None) turns the
     reference back into the take's labels as recorded, for the score against those."""
     raw, present, names = draw.raw, draw.present, take.markerset.marker_names
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     try:
         use = first_frame_model(take.markerset, draw, model) if method == "som*" else model
         lab = labeling.label_points(use, raw.points, method=method.rstrip("*"), fragments=raw.fragments,
                                     up_axis=take.up_axis, params=ROBUST_PARAMS if method == "robust" else None)
     except (AttributeError, NotImplementedError):  # a method not built into this module
         return None
-    seconds = time.perf_counter() - start
+    seconds, cpu = time.perf_counter() - start, time.process_time() - cpu
     s = scoring.score(lab.labels, raw.truth_labels, present, len(names))
     present_wrong = present & (lab.labels != raw.truth_labels)
     result = {"markers": s.marker_accuracy, "frames": s.frame_accuracy,
               "segment": segment_right(lab.labels, raw, take.markerset),
               "ghosts": s.ghost_labeled_share if s.ghost_points else None,
               "arm": arm_after(lab.labels, raw, *draw.window) if draw.window else None, "seconds": seconds,
+              "cpu seconds": cpu,
               "frames_labeled": raw.points.shape[0],
               "confused": collections.Counter(zip(raw.truth_labels[present_wrong].tolist(),
                                                   lab.labels[present_wrong].tolist()))}
@@ -420,10 +421,12 @@ def print_row(take, name, kind, method, results):
     mean = float(np.mean([r["markers"] for r in results]))
     seconds = float(np.mean([r["seconds"] for r in results]))
     recorded = min(r["recorded"] for r in results) if "recorded" in results[0] else None
-    slowest = min(results, key=lambda r: r["frames_labeled"] / r["seconds"])
+    slowest = min(results, key=lambda r: r["frames_labeled"] / max(r["cpu seconds"], 1e-9))
     RESULTS.append({"row": row, "scenario": name, "template": kind, "method": method, "markers": worst("markers"),
                     "ghosts": max(ghosts) if ghosts else None, "back": min(arms) if arms else None,
-                    "fps": slowest["frames_labeled"] / slowest["seconds"], "slowest draw": slowest["draw"]})
+                    "fps": min(r["frames_labeled"] / r["seconds"] for r in results),
+                    "cpu fps": slowest["frames_labeled"] / max(slowest["cpu seconds"], 1e-9),
+                    "slowest draw": slowest["draw"]})
     if MARKDOWN:
         pct = lambda x: f"{100 * x:.2f} %"
         as_recorded = f"as recorded {pct(recorded[0])}" if recorded else ""
@@ -752,18 +755,20 @@ def print_summary():
 
 # Draws re-timed alone at the end: beside the other workers (on cores that may share their caches
 # and clock) a draw runs slower than it labels, and bench/speed.py, whose frames/s the slowest take
-# is held to, times its takes alone. Each is timed RETIMED_RUNS times and the fastest kept, as timeit
-# does: one run alone carries this host's slow spells and the first call's warm-up.
-RETIMED = 5
+# is held to, times its takes alone. The rows re-timed are those whose slowest draw used the most
+# CPU per frame (the workers' wall clock also counts their waits for a core, which ranks the rows by
+# luck); each is timed RETIMED_RUNS times and the fastest kept, as timeit does: one run alone carries
+# this host's slow spells and the first call's warm-up.
+RETIMED = 10
 RETIMED_RUNS = 3
 
 
 def slowest_alone(rows):
     """The row whose slowest draw labels fewest frames per second when relabeled alone in this
-    process (the RETIMED slowest rows' slowest draws, the fastest of RETIMED_RUNS runs each), and
-    that figure."""
+    process (the slowest draws of the RETIMED rows with the fewest frames per CPU second, the
+    fastest of RETIMED_RUNS runs each), and that figure."""
     timed = []
-    for r in sorted(rows, key=lambda r: r["fps"])[:RETIMED]:
+    for r in sorted(rows, key=lambda r: r["cpu fps"])[:RETIMED]:
         take = next(t for t in LOADED if t.row == r["row"])
         draw = make_draw(r["scenario"], take, seed_of(r["scenario"], r["slowest draw"]))
         runs = [label_and_score(r["method"], take.templates[r["template"]], take, draw) for _ in range(RETIMED_RUNS)]
