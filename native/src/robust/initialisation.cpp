@@ -338,20 +338,19 @@ Eigen::MatrixX3d fit_segments(const BodyModel& body, const RigidTransform& whole
         // so far or more is not ranked on (the same best, ties included).
         for (size_t r = 0; r < rotations.size(); ++r) {
           const double beaten = ranked.size() < kRefined ? std::numeric_limits<double>::infinity() : ranked.back().cost;
-          if (turn_cost(turns[r]) + size_costs[k] >= beaten) continue;
-          const Candidate c{
-              fitter.nearest_cost(posed(r, k), own, candidates, turn_cost(turns[r]), size_costs[k], beaten), r, k};
+          const double turn = turn_cost(turns[r]);
+          if (turn + size_costs[k] >= beaten) continue;
+          const Candidate c{fitter.nearest_cost(posed(r, k), own, candidates, turn, size_costs[k], beaten), r, k};
           if (c.cost >= beaten) continue;
           ranked.insert(std::upper_bound(ranked.begin(), ranked.end(), c), c);
           if (ranked.size() > kRefined) ranked.pop_back();
         }
       }
-      const size_t keep = ranked.size();
       double best = std::numeric_limits<double>::infinity();
-      for (size_t k = 0; k < keep; ++k) {
+      for (const Candidate& kept : ranked) {
         double c = 0.0;
-        RigidTransform t = fitter.refine(posed(ranked[k].rotation, ranked[k].size), own, pivot_marker, &pivot, &c);
-        c += turn_cost(half_turns(t.rotation * parent.rotation.transpose())) + size_costs[ranked[k].size];
+        RigidTransform t = fitter.refine(posed(kept.rotation, kept.size), own, pivot_marker, &pivot, &c);
+        c += turn_cost(half_turns(t.rotation * parent.rotation.transpose())) + size_costs[kept.size];
         if (c < best) best = c, pose[f] = t;
       }
     }
