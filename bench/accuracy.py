@@ -421,11 +421,12 @@ def print_row(take, name, kind, method, results):
     mean = float(np.mean([r["markers"] for r in results]))
     seconds = float(np.mean([r["seconds"] for r in results]))
     recorded = min(r["recorded"] for r in results) if "recorded" in results[0] else None
-    slowest = min(results, key=lambda r: r["frames_labeled"] / max(r["cpu seconds"], 1e-9))
+    cpu_fps = lambda r: r["frames_labeled"] / max(r["cpu seconds"], 1e-9)
+    slowest = min(results, key=cpu_fps)
     RESULTS.append({"row": row, "scenario": name, "template": kind, "method": method, "markers": worst("markers"),
                     "ghosts": max(ghosts) if ghosts else None, "back": min(arms) if arms else None,
                     "fps": min(r["frames_labeled"] / r["seconds"] for r in results),
-                    "cpu fps": slowest["frames_labeled"] / max(slowest["cpu seconds"], 1e-9),
+                    "cpu fps": cpu_fps(slowest),
                     "slowest draw": slowest["draw"]})
     if MARKDOWN:
         pct = lambda x: f"{100 * x:.2f} %"
