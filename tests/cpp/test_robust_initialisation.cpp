@@ -144,6 +144,38 @@ TEST(RobustInitialisation, LabelsLimbsOfAnotherBuild) {
   }
 }
 
+// A thigh flexed about the hip (sitting, kneeling): the turn about the
+// pelvis marker nearest the thigh (its link) keeps the thigh's distances to
+// that marker, which flexing about a joint elsewhere changes by more than the
+// gate; turned about the thigh's own marker nearest the link, where the
+// pelvis puts it, the thigh is found.
+TEST(RobustInitialisation, LabelsAThighFlexedAboutTheHip) {
+  const SkeletonModel model = figure();
+  const BodyModel body(model);
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  for (double flex : {40.0, 60.0}) {
+    Eigen::MatrixX3d subject = model.rest();
+    const Eigen::Matrix3d lift = Eigen::AngleAxisd(-flex * kPi / 180.0, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    for (const auto& set : body.fit_sets()) {
+      const std::string& name = model.marker_set().segment_names()[static_cast<size_t>(set.segment)];
+      if (name != "thigh_l" && name != "thigh_r") continue;
+      const Eigen::RowVector3d hip = model.rest().row(set.markers[0]);  // the thigh's marker nearest the pelvis
+      for (int i = 1; i < set.own; ++i) {
+        const int m = set.markers[static_cast<size_t>(i)];
+        subject.row(m) = hip + (lift * (model.rest().row(m) - hip).transpose()).transpose();
+      }
+    }
+    for (double deg : {0.0, 120.0}) {
+      const Eigen::Matrix3d r = Eigen::AngleAxisd(deg * kPi / 180.0, up).toRotationMatrix();
+      const Eigen::MatrixX3d points = (subject * r.transpose()).rowwise() + Eigen::RowVector3d(-1.0, 0.5, 0.0);
+      const InitResult res = initialise_frame(body, points, up, 0.05 * body.height());
+      for (int m = 0; m < 19; ++m)
+        EXPECT_EQ(res.point_of_marker[static_cast<size_t>(m)], m)
+            << model.marker_set().marker_names()[static_cast<size_t>(m)] << " flexed " << flex << " at " << deg;
+    }
+  }
+}
+
 TEST(RobustInitialisation, TooFewPointsAssignNothing) {
   const SkeletonModel model = figure();
   const BodyModel body(model);

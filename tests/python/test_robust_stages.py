@@ -33,7 +33,7 @@ CASES = [
     ("pair_check", "run", "other static", "all", [2026, zlib.crc32(b"all"), 1], 3.0),
     ("shift_check", "walk", "other static", "all", 0, 0.2),
     ("fragment_vote", "run", "other static", "all", 0, 5.0),
-    ("witness_check", "run", "other static", "occlusion", 1, 3.0),
+    ("witness_check", "run", "other static", "gaps5", 2, 3.0),
     ("cut_swaps", "run", "static", "swaps", 0, 1.0),
     # the bench's draw 2 of the jump with 10 % gaps: an elbow and a wrist back on each other's points
     ("chain_check", "jump", "own", "gaps10", [2026, zlib.crc32(b"gaps10"), 2], 2.0),

@@ -279,12 +279,12 @@ Eigen::MatrixX3d fit_segments(const BodyModel& body, const RigidTransform& whole
     if (static_cast<int>(set.markers.size()) == set.own) {
       pose[f] = fitter.refine(whole, own, -1, nullptr, &cost);
     } else {
-      const int pivot_marker = set.markers.back();
-      const int parent_set = set_of[pivot_marker];
+      const int link_marker = set.markers.back();
+      const int parent_set = set_of[link_marker];
       const RigidTransform parent = parent_set >= 0 ? pose[parent_set] : whole;
-      const Eigen::Vector3d pivot = point_of[pivot_marker] >= 0
-                                        ? Eigen::Vector3d(points.row(point_of[pivot_marker]).transpose())
-                                        : parent.apply(rest.row(pivot_marker).transpose());
+      const Eigen::Vector3d link = point_of[link_marker] >= 0
+                                       ? Eigen::Vector3d(points.row(point_of[link_marker]).transpose())
+                                       : parent.apply(rest.row(link_marker).transpose());
       // Rank the orientations by a cheap nearest-point cost, refine the best few.
       // A mild prior for small turns from the template's pose keeps a segment
       // from taking a neighbour's points when both fit (the head swung onto
@@ -299,59 +299,85 @@ Eigen::MatrixX3d fit_segments(const BodyModel& body, const RigidTransform& whole
         const double x = std::log(k) / std::log(kLimbScales.back());
         return kSizePrior * g2 * x * x * static_cast<double>(own.size());
       };
-      struct Candidate {
-        double cost;
-        size_t rotation, size;
-        // Ties in the order tried.
-        bool operator<(const Candidate& o) const {
-          return cost != o.cost ? cost < o.cost : size != o.size ? size < o.size : rotation < o.rotation;
-        }
-      };
-      std::vector<Candidate> ranked;
-      const auto& rotations = limb_rotations().rotations;
-      const auto& turns = limb_rotations().half_turns;
-      std::vector<Eigen::Matrix3d> turned(rotations.size());
-      for (size_t r = 0; r < rotations.size(); ++r) turned[r] = rotations[r] * parent.rotation;
-      auto posed = [&](size_t r, size_t k) {
-        RigidTransform t = parent;
-        t.rotation = turned[r];
-        t.scale = parent.scale * kLimbScales[k];
-        t.translation = pivot - t.scale * (t.rotation * rest.row(pivot_marker).transpose());
-        return t;
-      };
       // One marker about a joint can reach any point in a shell once its
       // length is free: only a limb with two or more markers gets a scale.
       const size_t sizes = own.size() >= 2 ? kLimbScales.size() : 1;
       std::vector<double> size_costs(sizes);
       for (size_t k = 0; k < sizes; ++k) size_costs[k] = size_cost(kLimbScales[k]);
-      // Turned about the pivot, a marker stays at its template distance from
-      // it times the scale, so only points at about that distance from the
-      // pivot can be within its gate (a millimetre spare for rounding).
-      std::vector<std::vector<Eigen::Index>> candidates(own.size());
-      for (size_t k = 0; k < sizes; ++k) {
-        for (size_t i = 0; i < own.size(); ++i) {
-          const double radius = parent.scale * kLimbScales[k] * (rest.row(own[i]) - rest.row(pivot_marker)).norm();
-          candidates[i] = fitter.free_in_shell(pivot, radius, gate + 1e-3);
-        }
-        // Only the best kRefined are kept: an orientation whose priors, or
-        // whose priors and first markers, already cost the kRefined-th best
-        // so far or more is not ranked on (the same best, ties included).
-        for (size_t r = 0; r < rotations.size(); ++r) {
-          const double beaten = ranked.size() < kRefined ? std::numeric_limits<double>::infinity() : ranked.back().cost;
-          const double turn = turn_cost(turns[r]);
-          if (turn + size_costs[k] >= beaten) continue;
-          const Candidate c{fitter.nearest_cost(posed(r, k), own, candidates, turn, size_costs[k], beaten), r, k};
-          if (c.cost >= beaten) continue;
-          ranked.insert(std::upper_bound(ranked.begin(), ranked.end(), c), c);
-          if (ranked.size() > kRefined) ranked.pop_back();
-        }
-      }
+      const auto& rotations = limb_rotations().rotations;
+      const auto& turns = limb_rotations().half_turns;
+      std::vector<Eigen::Matrix3d> turned(rotations.size());
+      for (size_t r = 0; r < rotations.size(); ++r) turned[r] = rotations[r] * parent.rotation;
       double best = std::numeric_limits<double>::infinity();
-      for (const Candidate& kept : ranked) {
-        double c = 0.0;
-        RigidTransform t = fitter.refine(posed(kept.rotation, kept.size), own, pivot_marker, &pivot, &c);
-        c += turn_cost(half_turns(t.rotation * parent.rotation.transpose())) + size_costs[kept.size];
-        if (c < best) best = c, pose[f] = t;
+      // The limb turned about `pivot`, where its marker `pivot_marker` is
+      // held; `extra` adds what a pose costs beyond its own markers and the pivot.
+      auto fit_about = [&](int pivot_marker, const Eigen::Vector3d& pivot, const auto& extra) {
+        struct Candidate {
+          double cost;
+          size_t rotation, size;
+          // Ties in the order tried.
+          bool operator<(const Candidate& o) const {
+            return cost != o.cost ? cost < o.cost : size != o.size ? size < o.size : rotation < o.rotation;
+          }
+        };
+        std::vector<Candidate> ranked;
+        auto posed = [&](size_t r, size_t k) {
+          RigidTransform t = parent;
+          t.rotation = turned[r];
+          t.scale = parent.scale * kLimbScales[k];
+          t.translation = pivot - t.scale * (t.rotation * rest.row(pivot_marker).transpose());
+          return t;
+        };
+        // Turned about the pivot, a marker stays at its template distance from
+        // it times the scale, so only points at about that distance from the
+        // pivot can be within its gate (a millimetre spare for rounding).
+        std::vector<std::vector<Eigen::Index>> candidates(own.size());
+        for (size_t k = 0; k < sizes; ++k) {
+          for (size_t i = 0; i < own.size(); ++i) {
+            const double radius = parent.scale * kLimbScales[k] * (rest.row(own[i]) - rest.row(pivot_marker)).norm();
+            candidates[i] = fitter.free_in_shell(pivot, radius, gate + 1e-3);
+          }
+          // Only the best kRefined are kept: an orientation whose priors, or
+          // whose priors and first markers, already cost the kRefined-th best
+          // so far or more is not ranked on (the same best, ties included).
+          for (size_t r = 0; r < rotations.size(); ++r) {
+            const double beaten =
+                ranked.size() < kRefined ? std::numeric_limits<double>::infinity() : ranked.back().cost;
+            const double turn = turn_cost(turns[r]);
+            if (turn + size_costs[k] >= beaten) continue;
+            const Candidate c{fitter.nearest_cost(posed(r, k), own, candidates, turn, size_costs[k], beaten), r, k};
+            if (c.cost >= beaten) continue;
+            ranked.insert(std::upper_bound(ranked.begin(), ranked.end(), c), c);
+            if (ranked.size() > kRefined) ranked.pop_back();
+          }
+        }
+        for (const Candidate& kept : ranked) {
+          double c = 0.0;
+          RigidTransform t = fitter.refine(posed(kept.rotation, kept.size), own, pivot_marker, &pivot, &c);
+          c += turn_cost(half_turns(t.rotation * parent.rotation.transpose())) + size_costs[kept.size] + extra(t);
+          if (c < best) best = c, pose[f] = t;
+        }
+      };
+      // Turned about the link (the parent's marker nearest the limb), the
+      // limb keeps every distance to it, as if the joint were at the link.
+      fit_about(link_marker, link, [](const RigidTransform&) { return 0.0; });
+      // Far from the template's pose (an arm hanging that the template holds
+      // out, a thigh flexed) those distances change by more than the gate and
+      // the far markers are out of reach: where that leaves as much as a
+      // marker unmatched, the limb is also turned about its own marker
+      // nearest the link (its anchor), held where the parent's pose puts it,
+      // and the link counts like one of its markers, so this pose wins only
+      // by matching more of them.
+      if (best >= g2) {
+        int anchor = own[0];
+        for (int m : own)
+          if ((rest.row(m) - rest.row(link_marker)).norm() < (rest.row(anchor) - rest.row(link_marker)).norm())
+            anchor = m;
+        const Eigen::Vector3d at =
+            link + parent.scale * (parent.rotation * (rest.row(anchor) - rest.row(link_marker)).transpose());
+        fit_about(anchor, at, [&](const RigidTransform& t) {
+          return std::min(g2, (t.apply(rest.row(link_marker).transpose()) - link).squaredNorm());
+        });
       }
     }
     std::vector<int> rows;
