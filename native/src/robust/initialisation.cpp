@@ -367,9 +367,8 @@ Eigen::MatrixX3d fit_segments(const BodyModel& body, const RigidTransform& whole
       // marker unmatched, the limb is also turned about its own marker
       // nearest the link (its anchor), held where the parent's pose puts it,
       // and the link counts like one of its markers, so this pose wins only
-      // by matching more of them. Not for a limb of one marker (turned about
-      // itself it stays put), nor where no free point is within the gate of
-      // where the parent puts the anchor (the turn would hang on nothing).
+      // by matching more of them. Not for a limb of one marker: turned about
+      // itself it stays where the parent puts it.
       if (best >= g2 && own.size() >= 2) {
         int anchor = own[0];
         for (int m : own)
@@ -377,10 +376,9 @@ Eigen::MatrixX3d fit_segments(const BodyModel& body, const RigidTransform& whole
             anchor = m;
         const Eigen::Vector3d at =
             link + parent.scale * (parent.rotation * (rest.row(anchor) - rest.row(link_marker)).transpose());
-        if (!fitter.free_in_shell(at, 0.0, gate).empty())
-          fit_about(anchor, at, [&](const RigidTransform& t) {
-            return std::min(g2, (t.apply(rest.row(link_marker).transpose()) - link).squaredNorm());
-          });
+        fit_about(anchor, at, [&](const RigidTransform& t) {
+          return std::min(g2, (t.apply(rest.row(link_marker).transpose()) - link).squaredNorm());
+        });
       }
     }
     std::vector<int> rows;
