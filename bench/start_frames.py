@@ -22,7 +22,7 @@ import sys
 
 import numpy as np
 
-from mocaplabel import labeling
+from mocaplabel import labeling, scoring
 from mocaplabel.cli import BadInput, parse_params
 
 import accuracy
@@ -53,10 +53,10 @@ def frames_right(take, kind, frames, params):
             continue
         order = np.random.default_rng(int(f)).permutation(truth.shape[1])  # slot i holds marker order[i]
         points = np.ascontiguousarray(truth[f:f + 1, order], dtype=np.float32)
-        labels = np.asarray(labeling.label_points(take.templates[kind], points, up_axis=take.up_axis,
-                                                  params=params).labels)[0]
-        right += int(((labels == order) & present[order]).sum())
-        seen += int(present.sum())
+        labels = labeling.label_points(take.templates[kind], points, up_axis=take.up_axis, params=params).labels
+        in_slot = present[order][None]
+        s = scoring.score(labels, np.where(in_slot, order, -1), in_slot, truth.shape[1])
+        right, seen = right + s.marker_correct, seen + s.marker_points
     return right, seen
 
 

@@ -159,10 +159,10 @@ TEST(RobustInitialisation, LabelsAThighFlexedAboutTheHip) {
     for (const auto& set : body.fit_sets()) {
       const std::string& name = model.marker_set().segment_names()[static_cast<size_t>(set.segment)];
       if (name != "thigh_l" && name != "thigh_r") continue;
-      const Eigen::RowVector3d hip = model.rest().row(set.markers[0]);  // the thigh's marker nearest the pelvis
-      for (int i = 1; i < set.own; ++i) {
+      const Eigen::RowVector3d hip = model.rest().row(set.anchor);  // the thigh's marker nearest the pelvis
+      for (int i = 0; i < set.own; ++i) {
         const int m = set.markers[static_cast<size_t>(i)];
-        subject.row(m) = hip + (lift * (model.rest().row(m) - hip).transpose()).transpose();
+        if (m != set.anchor) subject.row(m) = hip + (lift * (model.rest().row(m) - hip).transpose()).transpose();
       }
     }
     for (double deg : {0.0, 120.0}) {

@@ -48,6 +48,7 @@ BodyModel::BodyModel(const SkeletonModel& model) : rest_(model.rest()) {
       const int p = marker_parent[m];
       if (p >= 0 && marker_segment[p] != s) {
         f.markers.push_back(p);  // the anchor's link into the parent segment
+        f.anchor = m;
         break;
       }
     }

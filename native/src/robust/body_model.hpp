@@ -19,6 +19,9 @@ struct FitSet {
   int segment = -1;
   std::vector<int> markers;  // the segment's own markers, then the borrowed one (if any)
   int own = 0;  // how many of `markers` belong to the segment
+  // The own marker the borrowed one links to (the template's nearest pair
+  // across the joint, SkeletonModel::marker_parents), -1 without a link.
+  int anchor = -1;
   Eigen::MatrixX3d shape;  // reference positions of `markers` (template metres, any frame)
   Eigen::MatrixXd lengths;  // pairwise reference distances of `markers`
   // How far each distance across the joint was seen to vary about its length

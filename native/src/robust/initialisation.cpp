@@ -370,13 +370,9 @@ Eigen::MatrixX3d fit_segments(const BodyModel& body, const RigidTransform& whole
       // by matching more of them. Not for a limb of one marker: turned about
       // itself it stays where the parent puts it.
       if (best >= g2 && own.size() >= 2) {
-        int anchor = own[0];
-        for (int m : own)
-          if ((rest.row(m) - rest.row(link_marker)).norm() < (rest.row(anchor) - rest.row(link_marker)).norm())
-            anchor = m;
         const Eigen::Vector3d at =
-            link + parent.scale * (parent.rotation * (rest.row(anchor) - rest.row(link_marker)).transpose());
-        fit_about(anchor, at, [&](const RigidTransform& t) {
+            link + parent.scale * (parent.rotation * (rest.row(set.anchor) - rest.row(link_marker)).transpose());
+        fit_about(set.anchor, at, [&](const RigidTransform& t) {
           return std::min(g2, (t.apply(rest.row(link_marker).transpose()) - link).squaredNorm());
         });
       }
